@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dustagg/physics/material.hpp"
 #include "dustagg/sweep/sweep.hpp"
 #include "support/cli.hpp"
 
@@ -76,12 +77,13 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line.substr(0, 25), "step,time_s,Lx_m,phi,Px_P");
-  double best = -1e300, phi_best = 0, last_phi = 1;
+  double best = -1e300, phi_best = 0, last_phi = 1, lx0 = 0;
   int rows = 0, row_best = -1;
   while (std::getline(csv, line)) {
     std::vector<double> v;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    if (rows == 0) lx0 = v[2] - 2 * 0.5 * v[1];  // L_x = L_x0 + 2 v_b t, v_b = 0.5 m/s
     if (v[4] > best) { best = v[4]; phi_best = v[3]; row_best = rows; }
     EXPECT_LT(v[3], last_phi);  // phi falls as the box stretches
     last_phi = v[3];
@@ -93,6 +95,13 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
   EXPECT_LE(last_phi, 0.6 * 0.1 + 0.01);
   EXPECT_EQ(s["stretch"]["window_at_max"].get<int>(), row_best);
   EXPECT_EQ(s["stretch"]["maximum_may_be_unresolved"].get<bool>(), row_best <= 1);
+  // How far the stretch had come at the maximum: strain, and time over L_x0 / c_s,eff(phi_init).
+  const double phi0 = s["phi_init"].get<double>();
+  EXPECT_NEAR(s["stretch"]["strain_at_max"].get<double>(), phi0 / phi_best - 1, 1e-12);
+  const double t_max = (row_best + 0.5) * 300 * s["dt_s"].get<double>();
+  const double crossings = t_max * dustagg::physics::effective_sound_speed(dustagg::physics::ice_preset(), phi0) / lx0;
+  EXPECT_NEAR(s["stretch"]["crossings_at_max"].get<double>(), crossings, 1e-9 * crossings);
+  EXPECT_EQ(s["stretch"]["maximum_before_load_spreads"].get<bool>(), crossings < 2.0);
 }
 
 // A maximum in the first two windows may lie below the peak (the stress rose and fell within
