@@ -15,7 +15,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dustagg/physics/material.hpp"
 #include "dustagg/sweep/sweep.hpp"
 #include "support/cli.hpp"
 
@@ -95,13 +94,11 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
   EXPECT_LE(last_phi, 0.6 * 0.1 + 0.01);
   EXPECT_EQ(s["stretch"]["window_at_max"].get<int>(), row_best);
   EXPECT_EQ(s["stretch"]["maximum_may_be_unresolved"].get<bool>(), row_best <= 1);
-  // How far the stretch had come at the maximum: strain, and time over L_x0 / c_s,eff(phi_init).
+  // The strain at the maximum, and the strain of one window at the start.
   const double phi0 = s["phi_init"].get<double>();
   EXPECT_NEAR(s["stretch"]["strain_at_max"].get<double>(), phi0 / phi_best - 1, 1e-12);
-  const double t_max = (row_best + 0.5) * 300 * s["dt_s"].get<double>();
-  const double crossings = t_max * dustagg::physics::effective_sound_speed(dustagg::physics::ice_preset(), phi0) / lx0;
-  EXPECT_NEAR(s["stretch"]["crossings_at_max"].get<double>(), crossings, 1e-9 * crossings);
-  EXPECT_EQ(s["stretch"]["maximum_before_load_spreads"].get<bool>(), crossings < 2.0);
+  const double window_strain = 2 * 0.5 * 300 * s["dt_s"].get<double>() / lx0;
+  EXPECT_NEAR(s["stretch"]["window_strain"].get<double>(), window_strain, 1e-9 * window_strain);
 }
 
 // A maximum in the first two windows may lie below the peak (the stress rose and fell within

@@ -469,8 +469,8 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
                             {"steps", r.steps}, {"phi_final", r.phi_final}, {"stop_reason", r.stop_reason},
                             {"window_at_max", r.window_at_max},
                             {"maximum_may_be_unresolved", maximum_may_be_unresolved(r)},
-                            {"strain_at_max", r.strain_at_max}, {"crossings_at_max", r.crossings_at_max},
-                            {"maximum_before_load_spreads", maximum_before_load_spreads(r)}, {"wall_time_s", wall}};
+                            {"strain_at_max", r.strain_at_max}, {"window_strain", r.window_strain},
+                            {"wall_time_s", wall}};
       std::cout << "stretch: tensile strength " << r.tensile_strength_Pa << " Pa at phi = " << r.phi_at_max
                 << " (phi_init = " << r.phi_init << "), " << r.steps << " steps, " << wall << " s; stopped: "
                 << r.stop_reason << "\n";

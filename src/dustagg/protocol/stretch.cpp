@@ -110,25 +110,16 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   res.window_at_max = pr.tracker.window_at_max;
   res.phi_final = sim.filling_factor();
   res.strain_at_max = res.phi_init / res.phi_at_max - 1.0;
-  {
-    // phi L_x is constant (y and z are fixed), which gives L_x0 without recording it.
-    const double lx0 = sim.box().length().x * res.phi_final / res.phi_init;
-    const double t_max = (static_cast<double>(res.window_at_max) + 0.5) * static_cast<double>(cfg.average_steps) * sim.dt();
-    res.crossings_at_max = t_max * physics::effective_sound_speed(sim.settings().material, res.phi_init) / lx0;
-  }
-  if (maximum_before_load_spreads(res) && warn) {
-    char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "the stress peaked %.2g crossing times L_x0/c_s,eff after the start (strain %.3g): before the load "
-                  "could spread through the box, so the maximum may depend on v_b = %.3g m/s; a lower v_b tests it "
-                  "(docs/results.md)",
-                  res.crossings_at_max, res.strain_at_max, cfg.boundary_speed_m_s);
-    warn(buf);
-  }
-  if (maximum_may_be_unresolved(res) && warn)
+  // phi L_x is constant (y and z are fixed), which gives L_x0 without recording it.
+  const double lx0 = sim.box().length().x * res.phi_final / res.phi_init;
+  res.window_strain = 2.0 * cfg.boundary_speed_m_s * static_cast<double>(cfg.average_steps) * sim.dt() / lx0;
+  if (maximum_may_be_unresolved(res) && warn) {
+    char strain[32];
+    std::snprintf(strain, sizeof strain, "%.2g%%", res.window_strain * 100.0);
     warn("the maximum is in window " + std::to_string(res.window_at_max + 1) + " of the stretch: the stress rose and " +
-         "fell within about one window of average_steps = " + std::to_string(cfg.average_steps) +
-         " steps, so the tensile strength may be below the peak; shorter windows resolve it (docs/results.md)");
+         "fell within about one window of average_steps = " + std::to_string(cfg.average_steps) + " steps (" + strain +
+         " of strain), so the tensile strength may be below the peak; shorter windows resolve it (docs/results.md)");
+  }
   return res;
 }
 

@@ -63,24 +63,16 @@ struct StretchResult {
   std::uint64_t steps = 0;
   std::string stop_reason;
   double strain_at_max = 0.0;  // (L_x - L_x0) / L_x0 = phi_init / phi_at_max - 1
-  // The time from the start of the stretch to the middle of the window of the maximum, in
-  // units of L_x0 / c_s,eff(phi_init), the time a wave at Kataoka's sound speed takes to cross
-  // the box once.
-  double crossings_at_max = 0.0;
+  // The strain one window spans at the start, 2 v_b average_steps dt / L_x0: a peak narrower
+  // in strain than a few windows is averaged down (a dense aggregate peaks within 0.6-4% of
+  // strain; 10,000 steps at 0.1 m/s are 1.2% at N = 4096 and phi 0.5, docs/results.md).
+  double window_strain = 0.0;
 };
 
 // Whether the maximum came so early (window 0 or 1) that the stress may have risen and fallen
 // within about one window, so that the window mean lies below the peak: dense aggregates
 // (phi_init >= 0.3) peak within 1% of strain, inside the paper's 10,000-step windows.
 inline bool maximum_may_be_unresolved(const StretchResult& r) { return r.window_at_max <= 1; }
-
-// Whether the stress peaked before a wave at c_s,eff could cross the box twice: the load had
-// then not spread evenly through the box, and the maximum depends on v_b even though v_b is
-// well below c_s,eff. A dense aggregate fails within about 1% of strain, i.e. after
-// strain * c_s,eff / (2 v_b) crossings: 0.3-0.5 of them at phi_init 0.3-0.5 and v_b = 0.1 m/s
-// (docs/results.md), against 5-9 at 0.1-0.2.
-constexpr double kMinCrossingsAtMax = 2.0;
-inline bool maximum_before_load_spreads(const StretchResult& r) { return r.crossings_at_max < kMinCrossingsAtMax; }
 
 // Where a stretch stands: everything its loop carries from one step to the next, so that a
 // checkpoint taken after any step continues it exactly.
