@@ -112,6 +112,40 @@ TEST(Compress, AFaceSpeedFloorHoldsWhileSparseAndTheLawTakesOver) {
   EXPECT_GT(on_law, 0u);
 }
 
+// max_face_speed: the face speed is min(cap, speed_factor c_s,eff(phi)); the law holds while it
+// is below the cap, the cap once the aggregate is dense, and the compression takes longer.
+TEST(Compress, AFaceSpeedCapHoldsWhenDenseAndTheLawBelowIt) {
+  CompressConfig cc;
+  cc.target_filling_factor = 0.1;
+  cc.speed_factor = 2.0;
+  cc.settle_steps = 0;
+  cc.average_steps = 100;
+  Simulation plain = placed_bcca(64, 5), capped = placed_bcca(64, 5);
+  const double K = physics::effective_sound_speed(physics::ice_preset(), 1.0);  // c_s,eff = K phi
+  CompressConfig with_cap = cc;
+  with_cap.max_face_speed_m_s = 0.5 * cc.speed_factor * K * cc.target_filling_factor;
+  std::vector<CompressWindow> windows;
+  const CompressResult a = run_compression(plain, cc, [](const CompressWindow&) {});
+  const CompressResult b = run_compression(capped, with_cap, [&](const CompressWindow& w) { windows.push_back(w); });
+  EXPECT_TRUE(b.reached_target);
+  EXPECT_GT(b.compress_steps, a.compress_steps);
+  std::size_t at_cap = 0, on_law = 0;
+  for (std::size_t k = 0; k + 1 < windows.size(); ++k) {  // the last window is the landing
+    const CompressWindow& w = windows[k];
+    const double law = cc.speed_factor * K * w.filling_factor;
+    EXPECT_LE(w.face_speed_m_s, with_cap.max_face_speed_m_s);
+    if (law > 1.02 * with_cap.max_face_speed_m_s) {
+      EXPECT_EQ(w.face_speed_m_s, with_cap.max_face_speed_m_s);
+      ++at_cap;
+    } else if (law < 0.98 * with_cap.max_face_speed_m_s) {
+      EXPECT_NEAR(w.face_speed_m_s / law, 1.0, 0.01);  // the law at the window's last step
+      ++on_law;
+    }
+  }
+  EXPECT_GT(at_cap, 0u);
+  EXPECT_GT(on_law, 0u);
+}
+
 TEST(Compress, CompressedStateContinuesBitForBit) {
   CompressConfig cc;
   Simulation sim = compressed_bcca64(cc);

@@ -90,6 +90,12 @@ TEST(Config, BadValuesAreRejectedWithTheRange) {
                      "snapshot_filling_factors = [0.05, 0.2]\n", "c.toml", ".");
   });
   EXPECT_NE(msg.find("c.toml:6: [compress] snapshot_filling_factors must hold filling factors in (0, 0.1)"), std::string::npos) << msg;
+  // A cap on the compression's face speed below its floor.
+  msg = error_of([] {
+    parse_run_config("[generate]\nkind=\"bcca\"\nn=64\n[compress]\ntarget_filling_factor = 0.1\n"
+                     "min_face_speed = 0.3\nmax_face_speed = 0.2\n", "c.toml", ".");
+  });
+  EXPECT_NE(msg.find("c.toml:7: [compress] max_face_speed must be at least min_face_speed"), std::string::npos) << msg;
 }
 
 TEST(ExtXyz, RoundTripsBitForBit) {

@@ -390,6 +390,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       std::cout << "phi " << sim.filling_factor() << " -> " << cc.target_filling_factor << ", face speed "
                 << cc.speed_factor << " c_s,eff(phi)";
       if (cc.min_face_speed_m_s > 0) std::cout << ", at least " << cc.min_face_speed_m_s << " m/s";
+      if (cc.max_face_speed_m_s > 0) std::cout << ", at most " << cc.max_face_speed_m_s << " m/s";
       std::cout << "\n";
       TableWriter table = open_stage_table("compress.tsv", {"step", "time_s", "box_side_m", "phi", "pressure_Pa",
                                                             "pressure_virial_Pa", "face_speed_m_s", "contacts",

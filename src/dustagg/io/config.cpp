@@ -207,6 +207,10 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     cc.target_filling_factor = comp.number("target_filling_factor", 0.1, 0, 0.6, "", true);
     cc.speed_factor = comp.number("speed_factor", cc.speed_factor, 0, 10, "(face speed / c_s,eff)", true);
     cc.min_face_speed_m_s = comp.number("min_face_speed", cc.min_face_speed_m_s, 0, 10, "m/s");
+    cc.max_face_speed_m_s = comp.number("max_face_speed", cc.max_face_speed_m_s, 0, 100, "m/s (0: no cap)");
+    if (cc.max_face_speed_m_s > 0 && cc.max_face_speed_m_s < cc.min_face_speed_m_s)
+      throw comp.error(*root["compress"]["max_face_speed"].node(), "max_face_speed",
+                       "must be at least min_face_speed (a cap below the floor), or 0 for no cap");
     cc.initial_box_side_rg = comp.number("initial_box_side_rg", cc.initial_box_side_rg, 0.5, 50, "r_g");
     cc.relax_steps = comp.integer("relax_steps", cc.relax_steps, 0, 1ull << 40);
     cc.relax_damping_kn = comp.number("relax_damping_kn", cc.relax_damping_kn, 0, 100, "");
@@ -289,6 +293,7 @@ std::string to_toml(const RunConfig& c) {
       << "\nmax_steps = " << c.compress->max_steps << "\n";
   // Written only when used, so that runs begun before the key existed still resume.
   if (c.compress && c.compress->min_face_speed_m_s > 0) o << "min_face_speed = " << c.compress->min_face_speed_m_s << "\n";
+  if (c.compress && c.compress->max_face_speed_m_s > 0) o << "max_face_speed = " << c.compress->max_face_speed_m_s << "\n";
   if (c.compress && !c.compress->snapshot_filling_factors.empty()) {
     o << "snapshot_filling_factors = [";
     for (std::size_t k = 0; k < c.compress->snapshot_filling_factors.size(); ++k)

@@ -144,6 +144,7 @@ CompressResult run_compression(Simulation& sim, const CompressConfig& cfg,
       const bool snapshot_pending = pr.snapshots_done < L_snapshot.size();
       const double L_land = snapshot_pending ? L_snapshot[pr.snapshots_done] : L_target;
       pr.face_speed_m_s = std::max(cfg.min_face_speed_m_s, cfg.speed_factor * K * sim.filling_factor());
+      if (cfg.max_face_speed_m_s > 0) pr.face_speed_m_s = std::min(pr.face_speed_m_s, cfg.max_face_speed_m_s);
       double rate = -2.0 * pr.face_speed_m_s;
       if (L + rate * dt < L_land) rate = (L_land - L) / dt;  // land on the target exactly
       sim.set_length_rate({rate, rate, rate});

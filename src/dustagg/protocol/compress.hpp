@@ -37,6 +37,11 @@ struct CompressConfig {
   // c_s,eff and so speed_factor c_s,eff are smallest; a floor shortens it. Whether a floor
   // leaves the aggregate (and its tensile strength) unchanged must be shown per use.
   double min_face_speed_m_s = 0.0;
+  // A cap on the face speed [m/s], 0 for none. speed_factor c_s,eff grows with phi: at
+  // speed_factor 1.0 the faces move at 6.5 m/s at phi = 0.3, and the aggregates built that
+  // way are 0.6x as strong in tension at phi_init 0.3 as those built at 0.25 (docs/results.md).
+  // The dense end costs almost nothing (steps ~ L^4), so a cap there is nearly free.
+  double max_face_speed_m_s = 0.0;
   double initial_box_side_rg = 2.5819888974716112;  // 2 sqrt(5/3)
   std::uint64_t relax_steps = 0;        // fixed box before shrinking, with relax_damping_kn: lets
   double relax_damping_kn = 1.0;        // bonds made at touching distance settle to equilibrium
