@@ -101,6 +101,36 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
   EXPECT_NEAR(s["stretch"]["window_strain"].get<double>(), window_strain, 1e-9 * window_strain);
 }
 
+// [stretch] average_strain sets the window by strain: average_steps = round(strain L_x0 / (2 v_b dt)).
+TEST(Tensile, AWindowGivenAsAStrainSpansThatStrain) {
+  const fs::path d = sweep_dir("window_strain");
+  std::string cfg = kTinyTensile;
+  cfg.replace(cfg.find("average_steps = 300"), 19, "average_strain = 0.004");
+  std::ofstream(d / "t.toml") << cfg;
+  const auto r = dustagg::fixtures::run_cli("run " + (d / "t.toml").string() + " -o " + (d / "out").string(), d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
+  std::istringstream csv(slurp(d / "out" / "stress.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::getline(csv, line);
+  std::vector<double> v;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+  const double dt = s["dt_s"].get<double>(), lx0 = v[2] - 2 * 0.5 * v[1];  // first row: L_x = L_x0 + 2 v_b t
+  const auto steps = s["stretch"]["average_steps"].get<std::uint64_t>();
+  EXPECT_EQ(steps, static_cast<std::uint64_t>(std::llround(0.004 * lx0 / (2 * 0.5 * dt))));
+  EXPECT_NEAR(s["stretch"]["window_strain"].get<double>(), 0.004, 2 * 0.5 * dt / lx0);  // within one step
+  EXPECT_EQ(s["stretch"]["average_strain"].get<double>(), 0.004);
+  EXPECT_NEAR(v[1], steps * dt, 1e-6 * steps * dt);  // the first window closes after that many steps
+  // Both window keys at once are refused, by name.
+  cfg.replace(cfg.find("average_strain = 0.004"), 22, "average_strain = 0.004\naverage_steps = 300");
+  std::ofstream(d / "both.toml") << cfg;
+  const auto both = dustagg::fixtures::run_cli("run " + (d / "both.toml").string() + " -o " + (d / "out2").string(), d);
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.err.find("[stretch] average_strain and average_steps both set the stress window"), std::string::npos) << both.err;
+}
+
 // A maximum in the first two windows may lie below the peak (the stress rose and fell within
 // about a window): the run says so, on its output and in summary.json.
 TEST(Tensile, AMaximumInTheFirstWindowsIsFlagged) {

@@ -438,7 +438,9 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       stage = "stretch";
       const StretchConfig& sc = *cfg.stretch;
       std::cout << "stretch: v_b = " << sc.boundary_speed_m_s << " m/s from phi = " << sim.filling_factor()
-                << ", windows of " << sc.average_steps << " steps\n";
+                << ", windows of ";
+      if (sc.average_strain > 0) std::cout << sc.average_strain << " of strain\n";
+      else std::cout << sc.average_steps << " steps\n";
       TableWriter table = open_stage_table("stress.csv", {"step", "time_s", "Lx_m", "phi", "Px_Pa", "diss_normal_J",
                                                           "diss_sliding_J", "diss_rolling_J", "diss_twisting_J",
                                                           "diss_damping_J", "contacts"}, ',');
@@ -466,12 +468,13 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       summary["tensile_strength_Pa"] = r.tensile_strength_Pa;
       summary["phi_init"] = r.phi_init;
       summary["phi_at_max"] = r.phi_at_max;
-      summary["stretch"] = {{"boundary_speed_m_s", sc.boundary_speed_m_s}, {"average_steps", sc.average_steps},
+      summary["stretch"] = {{"boundary_speed_m_s", sc.boundary_speed_m_s}, {"average_steps", r.window_steps},
                             {"steps", r.steps}, {"phi_final", r.phi_final}, {"stop_reason", r.stop_reason},
                             {"window_at_max", r.window_at_max},
                             {"maximum_may_be_unresolved", maximum_may_be_unresolved(r)},
                             {"strain_at_max", r.strain_at_max}, {"window_strain", r.window_strain},
                             {"wall_time_s", wall}};
+      if (sc.average_strain > 0) summary["stretch"]["average_strain"] = sc.average_strain;
       std::cout << "stretch: tensile strength " << r.tensile_strength_Pa << " Pa at phi = " << r.phi_at_max
                 << " (phi_init = " << r.phi_init << "), " << r.steps << " steps, " << wall << " s; stopped: "
                 << r.stop_reason << "\n";

@@ -88,7 +88,8 @@ json stretch_json(const StretchProgress& p) {
                        {"window_at_max", p.tracker.window_at_max}, {"windows", p.tracker.windows}}},
           {"windows_below", p.windows_below},
           {"px_sum", hx(p.px_sum)},
-          {"px_count", p.px_count}};
+          {"px_count", p.px_count},
+          {"window_steps", p.window_steps}};
 }
 StretchProgress stretch_from(const json& j) {
   StretchProgress p;
@@ -107,6 +108,7 @@ StretchProgress stretch_from(const json& j) {
   p.windows_below = j.at("windows_below").get<std::uint64_t>();
   p.px_sum = unhx(j.at("px_sum"));
   p.px_count = j.at("px_count").get<std::uint64_t>();
+  p.window_steps = j.value("window_steps", std::uint64_t{0});  // absent before session 6
   return p;
 }
 

@@ -231,6 +231,10 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     StretchConfig sc;
     sc.boundary_speed_m_s = st.number("boundary_speed", sc.boundary_speed_m_s, 0, 100, "m/s", true);
     sc.average_steps = st.integer("average_steps", sc.average_steps, 1, 1ull << 40);
+    sc.average_strain = st.number("average_strain", sc.average_strain, 0, 0.5, "(strain of a window; 0: average_steps)");
+    if (st.has("average_steps") && st.has("average_strain"))
+      throw st.error(*root["stretch"]["average_strain"].node(), "average_strain",
+                     "and average_steps both set the stress window: give one of them");
     sc.stop_phi_fraction = st.number("stop_phi_fraction", sc.stop_phi_fraction, 0, 1, "", true);
     sc.stop_stress_fraction = st.number("stop_stress_fraction", sc.stop_stress_fraction, 0, 1, "");
     sc.stop_windows_below = st.integer("stop_windows_below", sc.stop_windows_below, 1, 1ull << 30);
@@ -301,8 +305,11 @@ std::string to_toml(const RunConfig& c) {
     o << "]\n";
   }
   if (c.stretch) {
-    o << "\n[stretch]\nboundary_speed = " << c.stretch->boundary_speed_m_s << "\naverage_steps = " << c.stretch->average_steps
-      << "\nstop_phi_fraction = " << c.stretch->stop_phi_fraction << "\nstop_stress_fraction = " << c.stretch->stop_stress_fraction
+    o << "\n[stretch]\nboundary_speed = " << c.stretch->boundary_speed_m_s;
+    // One of the two window keys (both are refused); average_steps as before when it is used.
+    if (c.stretch->average_strain > 0) o << "\naverage_strain = " << c.stretch->average_strain;
+    else o << "\naverage_steps = " << c.stretch->average_steps;
+    o << "\nstop_phi_fraction = " << c.stretch->stop_phi_fraction << "\nstop_stress_fraction = " << c.stretch->stop_stress_fraction
       << "\nstop_windows_below = " << c.stretch->stop_windows_below
       << "\nmax_steps = " << c.stretch->max_steps << "\nsnapshot_phi = [";
     for (std::size_t k = 0; k < c.stretch->snapshot_phi.size(); ++k) o << (k ? ", " : "") << c.stretch->snapshot_phi[k];

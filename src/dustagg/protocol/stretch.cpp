@@ -54,8 +54,15 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
     }
     pr.ledger_at_start = sim.ledger();
     pr.time_at_start_s = sim.time();
+    pr.window_steps = cfg.average_steps;
+    if (cfg.average_strain > 0) {
+      const double steps = cfg.average_strain * sim.box().length().x / (2.0 * cfg.boundary_speed_m_s * sim.dt());
+      pr.window_steps = static_cast<std::uint64_t>(std::max(1.0, std::round(steps)));
+    }
     pr.begun = true;
   }
+  if (pr.window_steps == 0) pr.window_steps = cfg.average_steps;  // a checkpoint from before average_strain
+  const std::uint64_t window = pr.window_steps;
   sim.set_length_rate({2.0 * cfg.boundary_speed_m_s, 0.0, 0.0});
   const double phi_stop = cfg.stop_phi_fraction * res.phi_init;
   // Snapshots at filling factors the stretch passes through (not those above phi_init).
@@ -63,7 +70,7 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   for (double p : cfg.snapshot_phi)
     if (p < res.phi_init) snaps.push_back(p);
   std::sort(snaps.begin(), snaps.end(), std::greater<>());
-  WindowMean px(cfg.average_steps);
+  WindowMean px(window);
   px.restore(pr.px_sum, pr.px_count);
   auto close_window = [&](bool counts) {
     StretchWindow w;
@@ -103,7 +110,7 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   if (res.stop_reason.empty()) res.stop_reason = "max_steps";
   // A trailing partial window is recorded; it competes for the maximum only if it holds at
   // least half a window of steps (a short one is too noisy).
-  if (px.count() > 0) close_window(2 * px.count() >= cfg.average_steps);
+  if (px.count() > 0) close_window(2 * px.count() >= window);
   sim.set_length_rate({0, 0, 0});
   res.tensile_strength_Pa = pr.tracker.max_Pa;
   res.phi_at_max = pr.tracker.phi_at_max;
@@ -112,12 +119,13 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   res.strain_at_max = res.phi_init / res.phi_at_max - 1.0;
   // phi L_x is constant (y and z are fixed), which gives L_x0 without recording it.
   const double lx0 = sim.box().length().x * res.phi_final / res.phi_init;
-  res.window_strain = 2.0 * cfg.boundary_speed_m_s * static_cast<double>(cfg.average_steps) * sim.dt() / lx0;
+  res.window_steps = window;
+  res.window_strain = 2.0 * cfg.boundary_speed_m_s * static_cast<double>(window) * sim.dt() / lx0;
   if (maximum_may_be_unresolved(res) && warn) {
     char strain[32];
     std::snprintf(strain, sizeof strain, "%.2g%%", res.window_strain * 100.0);
     warn("the maximum is in window " + std::to_string(res.window_at_max + 1) + " of the stretch: the stress rose and " +
-         "fell within about one window of average_steps = " + std::to_string(cfg.average_steps) + " steps (" + strain +
+         "fell within about one window of " + std::to_string(window) + " steps (" + strain +
          " of strain), so the tensile strength may be below the peak; shorter windows resolve it (docs/results.md)");
   }
   return res;

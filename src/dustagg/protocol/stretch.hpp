@@ -17,6 +17,10 @@ namespace dustagg {
 struct StretchConfig {
   double boundary_speed_m_s = 0.1;      // v_b, speed of each x face
   std::uint64_t average_steps = 10000;  // window of the stress average
+  // If > 0, the window instead spans this strain at the start: average_steps =
+  // round(average_strain L_x0 / (2 v_b dt)). A dense aggregate's peak is narrow in strain
+  // (0.3-1% wide at phi_init = 0.5), whatever v_b and the box: a window must be short in strain.
+  double average_strain = 0.0;
   double stop_phi_fraction = 0.4;       // stop once phi <= this * phi_init
   double stop_stress_fraction = 0.05;   // ... or once stop_windows_below windows in a row after the
                                         // maximum fall below this * P_max (0 disables this test)
@@ -67,6 +71,7 @@ struct StretchResult {
   // in strain than a few windows is averaged down (a dense aggregate peaks within 0.6-4% of
   // strain; 10,000 steps at 0.1 m/s are 1.2% at N = 4096 and phi 0.5, docs/results.md).
   double window_strain = 0.0;
+  std::uint64_t window_steps = 0;  // the window used: average_steps, or from average_strain
 };
 
 // Whether the maximum came so early (window 0 or 1) that the stress may have risen and fallen
@@ -86,6 +91,7 @@ struct StretchProgress {
   std::uint64_t windows_below = 0;
   double px_sum = 0.0;           // the window in progress
   std::uint64_t px_count = 0;
+  std::uint64_t window_steps = 0;  // fixed at the start (0 in checkpoints before session 6)
 };
 
 // Warns (through `warn`) when v_b is not well below c_s,eff at the current phi. `after_step`
