@@ -9,7 +9,9 @@ and 0.5 the paper's 10,000-step windows do not resolve the peak at N = 4096).
 SWEEP_RUNS_DIR holds the sweep's runs (pK_sS/summary.json); WINDOW_RUNS_DIR holds runs of the
 same ids, stretched from the same compressed states with a shorter average_steps. For each
 phi_init (or only those given with --at) it prints the mean P_max over seeds with the sweep's windows and with the shorter
-ones wherever a re-stretch exists, and fits both sets of means the way `dustagg sweep` does
+ones wherever a re-stretch exists (with --only-restretched: only the re-stretched runs at
+those phi_init, e.g. runs from another compression of some of the seeds), and fits both sets
+of means the way `dustagg sweep` does
 (unweighted least squares of ln P_max on ln phi_init; errors from the scatter), with
 C = P0 r0^2 / F_c, F_c = 3 pi gamma R, R = r0 / 2.
 """
@@ -75,6 +77,8 @@ def main():
     ap.add_argument("sweep_runs")
     ap.add_argument("window_runs")
     ap.add_argument("--at", type=float, nargs="+", help="take re-stretches only at these phi_init")
+    ap.add_argument("--only-restretched", action="store_true",
+                    help="in the second set, leave out the runs of those phi_init that have no re-stretch")
     ap.add_argument("--json", help="also write the table and both fits here")
     ap.add_argument("--png", help="also plot both sets of means, their fits and the paper's law here")
     args = ap.parse_args()
@@ -100,6 +104,8 @@ def main():
         runs = points[phi]
         a = [s["tensile_strength_Pa"] for _, s, _ in runs]
         b = [(w or s)["tensile_strength_Pa"] for _, s, w in runs]
+        if args.only_restretched and any(w is not None for _, _, w in runs):
+            b = [w["tensile_strength_Pa"] for _, _, w in runs if w is not None]
         n_re = sum(1 for _, _, w in runs if w is not None)
         sd = lambda x: statistics.stdev(x) if len(x) > 1 else 0.0
         ma, mb = statistics.mean(a), statistics.mean(b)
