@@ -116,7 +116,7 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   res.phi_at_max = pr.tracker.phi_at_max;
   res.window_at_max = pr.tracker.window_at_max;
   res.phi_final = sim.filling_factor();
-  res.strain_at_max = res.phi_init / res.phi_at_max - 1.0;
+  res.strain_at_max = res.phi_at_max > 0 ? res.phi_init / res.phi_at_max - 1.0 : 0.0;  // 0: no window counted
   // phi L_x is constant (y and z are fixed), which gives L_x0 without recording it.
   const double lx0 = sim.box().length().x * res.phi_final / res.phi_init;
   res.window_steps = window;
