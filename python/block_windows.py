@@ -14,9 +14,10 @@ import argparse
 import csv
 import glob
 import json
-import math
 import os
 import statistics
+
+from figures import law as paper_law
 
 
 def stress_series(path):
@@ -52,7 +53,7 @@ def main():
           f" {'P_max [Pa]':>20s} {'/law':>5s} {'ratio':>5s}")
     for pt in points:
         phi, r0, gamma = float(pt["phi_init"]), float(pt["r0_m"]), float(pt["gamma_J_m2"])
-        law = 0.12 * 3 * math.pi * gamma * (r0 / 2) / r0**2 * phi**1.8
+        law = paper_law(gamma, r0, phi)
         native, blocked, windows = [], [], set()
         for d in sorted(glob.glob(os.path.join(args.sweep_dir, "runs", f"p{pt['point']}_s*"))):
             if not os.path.isfile(os.path.join(d, "summary.json")):

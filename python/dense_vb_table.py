@@ -20,6 +20,8 @@ import os
 import re
 import sys
 
+from block_windows import block_max
+
 
 def config_number(text, key):
     m = re.search(rf"^{key} = ([0-9.eE+-]+)", text, re.M)
@@ -41,7 +43,7 @@ def main():
         with open(os.path.join(d, "stress.csv")) as f:
             rows = list(csv.DictReader(f))
         p = [float(r["Px_Pa"]) for r in rows]
-        blocks = [sum(p[k:k + 10]) / 10 for k in range(0, len(p) - 9, 10)]
+        x10 = block_max(p, 10) if len(p) >= 10 else float("nan")
         st = s["stretch"]
         phi0, vb, window = s["phi_init"], st["boundary_speed_m_s"], st["average_steps"]
         rho = config_number(cfg, "density")
@@ -54,7 +56,7 @@ def main():
         t_max = (w_max + 0.5) * window * s["dt_s"]
         strain = phi0 / s["phi_at_max"] - 1
         print(f"{rid:28s} {phi0:8.3f} {vb:5.2f} {window:6d} {s['tensile_strength_Pa']:10.0f} "
-              f"{max(blocks) if blocks else float('nan'):10.0f} {strain:13.4f} {2 * vb * window * s['dt_s'] / lx0:13.5f} "
+              f"{x10:10.0f} {strain:13.4f} {2 * vb * window * s['dt_s'] / lx0:13.5f} "
               f"{t_max * c_s / lx0:9.2f}")
 
 

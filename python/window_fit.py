@@ -21,6 +21,8 @@ import math
 import os
 import statistics
 
+from figures import law as paper_law
+
 
 def load(dirname):
     runs = {}
@@ -96,7 +98,7 @@ def main():
         points.setdefault(key, []).append((rid, s, w))
     r0, gamma = next(iter(sweep.values()))["r0_m"], next(iter(sweep.values()))["gamma_J_m2"]
     F_c = 3 * math.pi * gamma * (r0 / 2)
-    law = lambda phi: 0.12 * F_c / r0**2 * phi**1.8
+    law = lambda phi: paper_law(gamma, r0, phi)
     print(f"{'phi_init':>8s} {'n':>2s} {'P_max, sweep windows [Pa]':>28s} {'/law':>5s} "
           f"{'re-stretched':>12s} {'P_max, shorter where re-stretched [Pa]':>40s} {'/law':>5s}")
     table, phis, mean_sweep, mean_short = [], [], [], []
