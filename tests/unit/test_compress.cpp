@@ -78,27 +78,47 @@ TEST(Compress, LandsOnTheTargetAndRecordsWindows) {
   EXPECT_EQ(r.relax_steps + r.compress_steps + r.settle_steps, sim.step_count());
 }
 
-// min_face_speed: the face speed is max(floor, speed_factor c_s,eff(phi)); the sparse start,
-// where the law is slowest, takes fewer steps, and the law takes over once it exceeds the floor.
-TEST(Compress, AFaceSpeedFloorHoldsWhileSparseAndTheLawTakesOver) {
+namespace {
+
+// A face-speed bound (floor or cap) against the plain law: the same 64-monomer BCCA compressed
+// to phi = 0.1 at speed_factor 2 without and with `bounded`'s bound, and the bounded run's windows.
+struct BoundedCompression {
+  CompressResult plain, bounded;
+  std::vector<CompressWindow> windows;  // of the bounded run, the landing window left out
+  double K = 0;                         // c_s,eff = K phi
+};
+CompressConfig bound_test_config() {
   CompressConfig cc;
   cc.target_filling_factor = 0.1;
   cc.speed_factor = 2.0;
   cc.settle_steps = 0;
   cc.average_steps = 100;
-  Simulation plain = placed_bcca(64, 5), floored = placed_bcca(64, 5);
-  const double K = physics::effective_sound_speed(physics::ice_preset(), 1.0);  // c_s,eff = K phi
-  CompressConfig with_floor = cc;
-  with_floor.min_face_speed_m_s = 1.5 * cc.speed_factor * K * floored.filling_factor();
-  std::vector<CompressWindow> windows;
-  const CompressResult a = run_compression(plain, cc, [](const CompressWindow&) {});
-  const CompressResult b = run_compression(floored, with_floor, [&](const CompressWindow& w) { windows.push_back(w); });
-  EXPECT_TRUE(b.reached_target);
-  EXPECT_LT(b.compress_steps, a.compress_steps);
+  return cc;
+}
+BoundedCompression compress_with_bound(const CompressConfig& bounded) {
+  BoundedCompression out;
+  Simulation plain = placed_bcca(64, 5), other = placed_bcca(64, 5);
+  out.K = physics::effective_sound_speed(physics::ice_preset(), 1.0);
+  out.plain = run_compression(plain, bound_test_config(), [](const CompressWindow&) {});
+  out.bounded = run_compression(other, bounded, [&](const CompressWindow& w) { out.windows.push_back(w); });
+  if (!out.windows.empty()) out.windows.pop_back();  // the last window is the landing
+  return out;
+}
+
+}  // namespace
+
+// min_face_speed: the face speed is max(floor, speed_factor c_s,eff(phi)); the sparse start,
+// where the law is slowest, takes fewer steps, and the law takes over once it exceeds the floor.
+TEST(Compress, AFaceSpeedFloorHoldsWhileSparseAndTheLawTakesOver) {
+  CompressConfig with_floor = bound_test_config();
+  const double K = physics::effective_sound_speed(physics::ice_preset(), 1.0);
+  with_floor.min_face_speed_m_s = 1.5 * with_floor.speed_factor * K * placed_bcca(64, 5).filling_factor();
+  const BoundedCompression r = compress_with_bound(with_floor);
+  EXPECT_TRUE(r.bounded.reached_target);
+  EXPECT_LT(r.bounded.compress_steps, r.plain.compress_steps);
   std::size_t at_floor = 0, on_law = 0;
-  for (std::size_t k = 0; k + 1 < windows.size(); ++k) {  // the last window is the landing
-    const CompressWindow& w = windows[k];
-    const double law = cc.speed_factor * K * w.filling_factor;
+  for (const CompressWindow& w : r.windows) {
+    const double law = with_floor.speed_factor * r.K * w.filling_factor;
     EXPECT_GE(w.face_speed_m_s, with_floor.min_face_speed_m_s);
     if (law < 0.98 * with_floor.min_face_speed_m_s) {
       EXPECT_EQ(w.face_speed_m_s, with_floor.min_face_speed_m_s);
@@ -115,24 +135,15 @@ TEST(Compress, AFaceSpeedFloorHoldsWhileSparseAndTheLawTakesOver) {
 // max_face_speed: the face speed is min(cap, speed_factor c_s,eff(phi)); the law holds while it
 // is below the cap, the cap once the aggregate is dense, and the compression takes longer.
 TEST(Compress, AFaceSpeedCapHoldsWhenDenseAndTheLawBelowIt) {
-  CompressConfig cc;
-  cc.target_filling_factor = 0.1;
-  cc.speed_factor = 2.0;
-  cc.settle_steps = 0;
-  cc.average_steps = 100;
-  Simulation plain = placed_bcca(64, 5), capped = placed_bcca(64, 5);
-  const double K = physics::effective_sound_speed(physics::ice_preset(), 1.0);  // c_s,eff = K phi
-  CompressConfig with_cap = cc;
-  with_cap.max_face_speed_m_s = 0.5 * cc.speed_factor * K * cc.target_filling_factor;
-  std::vector<CompressWindow> windows;
-  const CompressResult a = run_compression(plain, cc, [](const CompressWindow&) {});
-  const CompressResult b = run_compression(capped, with_cap, [&](const CompressWindow& w) { windows.push_back(w); });
-  EXPECT_TRUE(b.reached_target);
-  EXPECT_GT(b.compress_steps, a.compress_steps);
+  CompressConfig with_cap = bound_test_config();
+  const double K = physics::effective_sound_speed(physics::ice_preset(), 1.0);
+  with_cap.max_face_speed_m_s = 0.5 * with_cap.speed_factor * K * with_cap.target_filling_factor;
+  const BoundedCompression r = compress_with_bound(with_cap);
+  EXPECT_TRUE(r.bounded.reached_target);
+  EXPECT_GT(r.bounded.compress_steps, r.plain.compress_steps);
   std::size_t at_cap = 0, on_law = 0;
-  for (std::size_t k = 0; k + 1 < windows.size(); ++k) {  // the last window is the landing
-    const CompressWindow& w = windows[k];
-    const double law = cc.speed_factor * K * w.filling_factor;
+  for (const CompressWindow& w : r.windows) {
+    const double law = with_cap.speed_factor * r.K * w.filling_factor;
     EXPECT_LE(w.face_speed_m_s, with_cap.max_face_speed_m_s);
     if (law > 1.02 * with_cap.max_face_speed_m_s) {
       EXPECT_EQ(w.face_speed_m_s, with_cap.max_face_speed_m_s);

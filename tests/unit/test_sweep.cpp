@@ -47,6 +47,19 @@ snapshot_phi = [0.08]
 thermo_every = 100000
 )";
 
+// The rows of a CSV table of numbers (stress.csv), after its header line, which goes to `header`.
+std::vector<std::vector<double>> csv_rows(const std::string& text, std::string& header) {
+  std::istringstream csv(text);
+  std::getline(csv, header);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(csv, line);) {
+    std::stringstream ss(line);
+    rows.emplace_back();
+    for (std::string c; std::getline(ss, c, ',');) rows.back().push_back(std::stod(c));
+  }
+  return rows;
+}
+
 int run(const std::string& args) {
   return WEXITSTATUS(std::system((std::string(DUSTAGG_BINARY) + " " + args + " >/dev/null 2>&1").c_str()));
 }
@@ -72,22 +85,17 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
   EXPECT_TRUE(s["stretch"].contains("boundary_speed_m_s"));
   EXPECT_NEAR(s["phi_init"].get<double>(), 0.1, 1e-12);
   // The strength is the largest window of stress.csv, at the phi of that row.
-  std::istringstream csv(slurp(d / "out" / "stress.csv"));
-  std::string line;
-  std::getline(csv, line);
-  EXPECT_EQ(line.substr(0, 25), "step,time_s,Lx_m,phi,Px_P");
+  std::string header;
   double best = -1e300, phi_best = 0, last_phi = 1, lx0 = 0;
   int rows = 0, row_best = -1;
-  while (std::getline(csv, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+  for (const std::vector<double>& v : csv_rows(slurp(d / "out" / "stress.csv"), header)) {
     if (rows == 0) lx0 = v[2] - 2 * 0.5 * v[1];  // L_x = L_x0 + 2 v_b t, v_b = 0.5 m/s
     if (v[4] > best) { best = v[4]; phi_best = v[3]; row_best = rows; }
     EXPECT_LT(v[3], last_phi);  // phi falls as the box stretches
     last_phi = v[3];
     ++rows;
   }
+  EXPECT_EQ(header.substr(0, 25), "step,time_s,Lx_m,phi,Px_P");
   EXPECT_GT(rows, 3);
   EXPECT_DOUBLE_EQ(best, s["tensile_strength_Pa"].get<double>());
   EXPECT_DOUBLE_EQ(phi_best, s["phi_at_max"].get<double>());
@@ -110,13 +118,10 @@ TEST(Tensile, AWindowGivenAsAStrainSpansThatStrain) {
   const auto r = dustagg::fixtures::run_cli("run " + (d / "t.toml").string() + " -o " + (d / "out").string(), d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto s = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
-  std::istringstream csv(slurp(d / "out" / "stress.csv"));
-  std::string line;
-  std::getline(csv, line);
-  std::getline(csv, line);
-  std::vector<double> v;
-  std::stringstream ss(line);
-  for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+  std::string header;
+  const auto rows = csv_rows(slurp(d / "out" / "stress.csv"), header);
+  ASSERT_FALSE(rows.empty());
+  const std::vector<double>& v = rows.front();
   const double dt = s["dt_s"].get<double>(), lx0 = v[2] - 2 * 0.5 * v[1];  // first row: L_x = L_x0 + 2 v_b t
   const auto steps = s["stretch"]["average_steps"].get<std::uint64_t>();
   EXPECT_EQ(steps, static_cast<std::uint64_t>(std::llround(0.004 * lx0 / (2 * 0.5 * dt))));
