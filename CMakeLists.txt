@@ -38,10 +38,30 @@ if(DUSTAGG_X86_64_V3 STREQUAL "AUTO")
 else()
   set(dustagg_use_v3 ${DUSTAGG_X86_64_V3})
 endif()
+# x86-64-v4 (AVX-512) on top, where the building machine has it: the same loops with the
+# AVX-512 forms of the same instructions (GCC keeps 256-bit vectors by default), 3-6% faster
+# on one core and the same bits (docs/performance.md, session 7). OFF with -DDUSTAGG_X86_64_V4=OFF.
+set(DUSTAGG_X86_64_V4 AUTO CACHE STRING "compile for x86-64-v4 where x86-64-v3 is used: AUTO (if this machine has it), ON or OFF")
+set_property(CACHE DUSTAGG_X86_64_V4 PROPERTY STRINGS AUTO ON OFF)
+set(dustagg_use_v4 OFF)
 if(dustagg_use_v3)
+  if(DUSTAGG_X86_64_V4 STREQUAL "AUTO")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v4")
+    check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"x86-64-v4\") ? 0 : 1; }" DUSTAGG_HOST_HAS_X86_64_V4)
+    unset(CMAKE_REQUIRED_FLAGS)
+    set(dustagg_use_v4 ${DUSTAGG_HOST_HAS_X86_64_V4})
+  else()
+    set(dustagg_use_v4 ${DUSTAGG_X86_64_V4})
+  endif()
+endif()
+if(dustagg_use_v4)
+  add_compile_options(-march=x86-64-v4)
+elseif(dustagg_use_v3)
   add_compile_options(-march=x86-64-v3)
 endif()
-message(STATUS "dustagg: x86-64-v3 ${dustagg_use_v3} (DUSTAGG_X86_64_V3=${DUSTAGG_X86_64_V3})")
+message(STATUS "dustagg: x86-64-v3 ${dustagg_use_v3} (DUSTAGG_X86_64_V3=${DUSTAGG_X86_64_V3}), "
+               "x86-64-v4 ${dustagg_use_v4} (DUSTAGG_X86_64_V4=${DUSTAGG_X86_64_V4})")
 
 # A separate build under AddressSanitizer and UndefinedBehaviorSanitizer (scripts/test.sh runs
 # the tests in it too): any memory error or undefined behaviour aborts the test that hit it.
