@@ -5,8 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include "dustagg/box/periodic_box.hpp"
 #include "dustagg/core/random.hpp"
+#include "dustagg/io/checksum.hpp"
+#include "dustagg/io/state_file.hpp"
 #include "dustagg/physics/contact_step.hpp"
 #include "dustagg/physics/contact_step_batch.hpp"
 #include "support/fixtures.hpp"
@@ -259,6 +263,79 @@ TEST(ContactStep, BatchEqualsTheOneContactStepBitForBit) {
   EXPECT_GT(fast_spins_handed_back, 200);
 }
 
+// The engine's batch takes the minimum image itself: given x1 - x2 and v1 - v2 of a pair
+// whose second monomer is any of 27 images away in a moving box, it finds the image, the shift
+// and the image velocity PeriodicBox finds, and then steps the contact to the bits of the
+// one-contact step on that geometry. Lanes that hold no contact are skipped: their states
+// stay as they were. Handed-back lanes keep their states from before the step too.
+TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
+  const MaterialInputs ice = ice_preset();
+  const PairConstants pc = derive_pair_constants(ice, ice);
+  const double r = ice.radius_m;
+  const double dt = 0.1 * pc.t_c;
+  const double damping = damping_coefficient(pc, 0.01);
+  const PeriodicBox box({13.7 * r, 9.1 * r, 11.3 * r}, {0.3, -0.1, 0.05});
+  RandomGenerator rng(78, RandomStream::TestCluster);
+  BondedBatch batch;
+  ContactState table[BondedBatch::kCapacity];
+  int stepped = 0, shifted = 0, skipped = 0;
+  for (int round = 0; round < 100; ++round) {
+    RandomContact c[BondedBatch::kCapacity];
+    std::array<int, 3> k[BondedBatch::kCapacity];
+    for (int l = 0; l < BondedBatch::kCapacity; ++l) {
+      c[l] = random_contact(rng, pc, r, rng.uniform() < 0.5 ? 0.3 : 3.0);
+      load_lane(batch, l, c[l]);
+      table[l] = c[l].s;
+      batch.in_contact[l] = rng.uniform() < 0.1 ? 0.0 : 1.0;
+      // The second monomer in a random image: x1 - x2 and v1 - v2 as the engine has them.
+      for (int a = 0; a < 3; ++a) k[l][a] = static_cast<int>(std::floor(3.0 * rng.uniform())) - 1;
+      const Vec3 L = box.length(), Ldot = box.length_rate();
+      const Vec3 dx = c[l].g.r12 + Vec3{k[l][0] * L.x, k[l][1] * L.y, k[l][2] * L.z};
+      const Vec3 dv = c[l].g.v12 + Vec3{k[l][0] * Ldot.x, k[l][1] * Ldot.y, k[l][2] * Ldot.z};
+      batch.rx[l] = dx.x; batch.ry[l] = dx.y; batch.rz[l] = dx.z;
+      batch.vx[l] = dv.x; batch.vy[l] = dv.y; batch.vz[l] = dv.z;
+      // What the engine's one-contact path sees for this pair.
+      const ImageVector im = box.minimum_image(dx);
+      c[l].g.r12 = im.dr;
+      c[l].g.v12 = box.image_velocity(dv, im.shift);
+      k[l] = im.shift;
+    }
+    std::vector<double> comp[8];
+    for (auto& v : comp) v.resize(BondedBatch::kCapacity);
+    const ContactStateArrays states{comp[0].data(), comp[1].data(), comp[2].data(), comp[3].data(), comp[4].data(), comp[5].data(), comp[6].data(), comp[7].data()};
+    for (int l = 0; l < BondedBatch::kCapacity; ++l) states.put(l, table[l]);
+    step_bonded_batch_in_box(pc, damping, dt, batch, states, BondedBatch::kCapacity, box.length(), box.length_rate());
+    for (int l = 0; l < BondedBatch::kCapacity; ++l) {
+      EXPECT_TRUE(same_bits(Vec3{batch.rx[l], batch.ry[l], batch.rz[l]}, c[l].g.r12)) << l;
+      EXPECT_TRUE(same_bits(Vec3{batch.vx[l], batch.vy[l], batch.vz[l]}, c[l].g.v12)) << l;
+      EXPECT_EQ(batch.sx[l], k[l][0]);
+      EXPECT_EQ(batch.sy[l], k[l][1]);
+      EXPECT_EQ(batch.sz[l], k[l][2]);
+      shifted += (k[l][0] | k[l][1] | k[l][2]) != 0;
+      const ContactState after = states.get(l);
+      if (batch.in_contact[l] == 0.0) {
+        ASSERT_EQ(batch.needs_scalar[l], 1.0);
+        ++skipped;
+      }
+      if (batch.needs_scalar[l] != 0.0) {  // skipped or handed back: the state as it was
+        EXPECT_TRUE(same_bits(after.n1, table[l].n1) && same_bits(after.n2, table[l].n2) &&
+                    same_bits(after.twist_rad, table[l].twist_rad) && same_bits(after.x_jkr, table[l].x_jkr)) << l;
+        continue;
+      }
+      ContactState s = table[l];
+      const BondedStep one = step_bonded_contact(pc, damping, c[l].g, c[l].w1, c[l].w2, dt, s);
+      ASSERT_FALSE(one.broken);
+      batch.set_state(l, after);  // expect_same_step reads the batch's own state arrays, unused here
+      expect_same_step(batch, l, one, s, 0.0);
+      ++stepped;
+    }
+  }
+  std::printf("in a box: %d contacts stepped, %d lanes with an image shift, %d lanes skipped\n", stepped, shifted, skipped);
+  EXPECT_GT(stepped, 1500);
+  EXPECT_GT(shifted, 5000);
+  EXPECT_GT(skipped, 300);
+}
+
 // Whole runs: with and without the batch the engine writes the same bits (the jostled cluster
 // in a stretching box: contacts form, break, slide, roll and twist).
 TEST(ContactStep, EngineWithAndWithoutTheBatchGivesTheSameBits) {
@@ -274,4 +351,20 @@ TEST(ContactStep, EngineWithAndWithoutTheBatchGivesTheSameBits) {
   EXPECT_TRUE(same_bits(a.total(), b.total()));
   EXPECT_GT(a.sliding, 0.0);
   EXPECT_GT(a.rolling, 0.0);
+}
+
+// The trajectory pinned: 600 steps of the jostled cluster in a stretching box (contacts form,
+// break, slide, roll and twist; batch, rolling-slip batch and one-contact paths all taken)
+// give a state file with this checksum. A change to how the engine moves data (the contact
+// table's layout, the batch's lanes, the threads) must leave it as it is: the tests above
+// compare two paths of the same build, and would not see both change together. A change
+// meant to change results updates it, and says so. (The value is that of session 6's engine,
+// built with GCC 12 and Debian 12's libm; SSE2, AVX2 and AVX-512 builds give the same bits.)
+TEST(ContactStep, TheEngineTrajectoryIsPinnedBitForBit) {
+  Simulation sim = stretching_cluster(700, 21, 80.0, [](SimulationSettings&) {});
+  sim.run(600);
+  const std::string text = format_state(sim.capture());
+  const std::uint64_t sum = fnv1a(text.data(), text.size());
+  std::printf("state checksum after 600 steps: %016llx, %zu contacts\n", static_cast<unsigned long long>(sum), sim.contact_count());
+  EXPECT_EQ(sum, 0x495ad0a5162849ebULL);
 }

@@ -38,8 +38,8 @@ Simulation::Simulation(const SimulationState& saved, const SimulationSettings& s
       throw std::invalid_argument("saved contact " + std::to_string(c.i) + "-" + std::to_string(c.j) +
                                   " is not within the contact range: the state is inconsistent");
     const std::size_t k = static_cast<std::size_t>(it - pairs.begin());
-    bonded_[k] = 1;
-    states_[k] = c.state;
+    contacts_.set_bonded(k, true);
+    contacts_.set_state(k, c.state);
   }
   ledger_ = saved.ledger;
   elastic_ = saved.elastic;
@@ -64,7 +64,7 @@ SimulationState Simulation::capture() const {
   s.x = p_.x; s.v = p_.v; s.omega = p_.omega; s.force = p_.force; s.torque = p_.torque; s.radius = p_.radius;
   const auto& pairs = neighbors_.pairs();
   for (std::size_t k = 0; k < pairs.size(); ++k)
-    if (bonded_[k]) s.contacts.push_back({pairs[k].i, pairs[k].j, states_[k]});
+    if (contacts_.bonded(k)) s.contacts.push_back({pairs[k].i, pairs[k].j, contacts_.state(k)});
   return s;
 }
 
@@ -135,21 +135,19 @@ void Simulation::set_damping_kn(double k_n) {
 
 void Simulation::rebuild_neighbors() {
   const std::vector<NeighborPair> old_pairs = neighbors_.pairs();
-  const std::vector<std::uint8_t> old_bonded = std::move(bonded_);
-  const std::vector<ContactState> old_states = std::move(states_);
+  const ContactTable old_contacts = std::move(contacts_);
   neighbors_.build(p_.x, box_);
   const auto& pairs = neighbors_.pairs();
-  bonded_.assign(pairs.size(), 0);
-  states_.assign(pairs.size(), ContactState{});
+  contacts_.assign(pairs.size());
   // Both lists are sorted by (i, j): carry every contact over in one merge.
   std::size_t k = 0;
   for (std::size_t o = 0; o < old_pairs.size(); ++o) {
-    if (!old_bonded[o]) continue;
+    if (!old_contacts.bonded(o)) continue;
     while (k < pairs.size() && pairs[k] < old_pairs[o]) ++k;
     if (k == pairs.size() || !(pairs[k] == old_pairs[o]))
       throw std::logic_error("neighbour rebuild lost a bonded pair: skin criterion violated");
-    bonded_[k] = 1;
-    states_[k] = old_states[o];
+    contacts_.set_bonded(k, true);
+    contacts_.set_state(k, old_contacts.state(o));
   }
   // Per-particle lists of pairs, each in increasing pair order.
   const std::size_t n = p_.size();
@@ -310,20 +308,21 @@ void Simulation::step() {
   const std::uint32_t i = pr.i, j = pr.j;
   const ImageVector im = box_.minimum_image(p_.x[i] - p_.x[j]);
   // Most listed pairs are apart and stay apart: one comparison settles them.
-  if (!bonded_[k]) {
+  const bool bonded = contacts_.bonded(k);
+  if (!bonded) {
     const double reach = (p_.radius[i] + p_.radius[j]) * (1.0 + (initial ? settings_.initial_contact_tolerance : 0.0));
     if (norm2(im.dr) > reach * reach) return false;
   }
   const std::size_t table = p_.species[i] * n_species_ + p_.species[j];
   const PairConstants& pc = pair_table_[table];
   const PairGeometry g{im.dr, box_.image_velocity(p_.v[i] - p_.v[j], im.shift), p_.radius[i], p_.radius[j]};
-  ContactState& s = states_[k];
+  ContactState s = contacts_.state(k);  // stored back below wherever the pair stays or becomes a contact
   out.r12 = g.r12;
   out.boundary_power = 0.0;
   const bool across = (im.shift[0] | im.shift[1] | im.shift[2]) != 0;
   auto boundary_power = [&](const Vec3& f) { return boundary_power_of(f, im.shift); };
 
-  if (bonded_[k] && !settings_.plain_contact_pass) {
+  if (bonded && !settings_.plain_contact_pass) {
     // The fast path: the whole step of the contact in one pass (contact_step.hpp).
     const physics::BondedStep r =
         physics::step_bonded_contact(pc, damping_table_[table], g, p_.omega[i], p_.omega[j], dt_drift, s);
@@ -332,9 +331,10 @@ void Simulation::step() {
     out.lost.twisting = r.loss.twisting;
     if (r.broken) {
       out.lost.normal = r.normal_loss;
-      bonded_[k] = 0;
+      contacts_.set_bonded(k, false);
       return false;
     }
+    contacts_.set_state(k, s);
     out.forces = r.forces;
     out.lost.damping = r.forces.damping_power * dt_drift;
     if (across) out.boundary_power = boundary_power(out.forces.force_on_1);
@@ -345,7 +345,7 @@ void Simulation::step() {
   // contact forms).
   const double dist = norm(g.r12);
   const double delta = g.r1 + g.r2 - dist;
-  if (bonded_[k]) {
+  if (bonded) {
     physics::advance_contact_state(s, p_.omega[i], p_.omega[j], physics::midstep_normal(g, dt_drift), dt_drift);
     if (physics::is_broken(pc, delta)) {
       // Breaking releases what the contact held: the JKR energy at the breaking point (the
@@ -355,7 +355,7 @@ void Simulation::step() {
       out.lost.sliding = springs.sliding;
       out.lost.rolling = springs.rolling;
       out.lost.twisting = springs.twisting;
-      bonded_[k] = 0;
+      contacts_.set_bonded(k, false);
       return false;
     }
     const physics::InelasticLoss loss = physics::apply_inelastic_clamps(pc, g, s);
@@ -368,10 +368,11 @@ void Simulation::step() {
     // Forming: the JKR energy drops from 0 (apart) to U(delta) < 0 with no change of kinetic
     // energy; the drop is the snap-in loss.
     s = physics::new_contact_state(g.r12 / dist);
-    bonded_[k] = 1;
+    contacts_.set_bonded(k, true);
     out.lost.normal = -physics::jkr_normal_energy(pc, std::max(delta, -pc.delta_c));
   }
-  out.forces = physics::contact_forces(pc, damping_table_[table], g, s);
+  out.forces = physics::contact_forces(pc, damping_table_[table], g, s);  // updates the JKR warm start
+  contacts_.set_state(k, s);
   out.lost.damping = out.forces.damping_power * dt_drift;
   if (across) out.boundary_power = boundary_power(out.forces.force_on_1);
   return true;
@@ -410,46 +411,41 @@ double Simulation::boundary_power_of(const Vec3& f, const std::array<int, 3>& sh
   return f.x * (shift[0] * rate.x) + f.y * (shift[1] * rate.y) + f.z * (shift[2] * rate.z);
 }
 
-int Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
-                           std::array<int, 3>* shifts, int* lane_of, physics::BondedBatch& slips, int* slip_lane_of) {
+void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
+                            physics::BondedBatch& slips, int* slip_lane_of) {
   const auto& pairs = neighbors_.pairs();
-  int n = 0;
-  for (std::size_t k = k_first; k < k_last; ++k) {
-    if (!bonded_[k]) {
-      lane_of[k - k_first] = -1;
-      continue;
-    }
+  const int n = static_cast<int>(k_last - k_first);
+  for (int l = 0; l < n; ++l) {
+    const std::size_t k = k_first + static_cast<std::size_t>(l);
+    // A pair apart keeps its lane, skipped (its state is not touched).
+    batch.in_contact[l] = contacts_.bonded(k) ? 1.0 : 0.0;
+    if (!contacts_.bonded(k)) continue;
     const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-    // The geometry exactly as evaluate_pair() forms it.
-    const ImageVector im = box_.minimum_image(p_.x[i] - p_.x[j]);
-    const Vec3 v12 = box_.image_velocity(p_.v[i] - p_.v[j], im.shift);
-    batch.rx[n] = im.dr.x; batch.ry[n] = im.dr.y; batch.rz[n] = im.dr.z;
-    batch.vx[n] = v12.x; batch.vy[n] = v12.y; batch.vz[n] = v12.z;
-    batch.r1[n] = p_.radius[i]; batch.r2[n] = p_.radius[j];
+    // The batch takes the minimum image and the image velocity as evaluate_pair() does.
+    const Vec3 dx = p_.x[i] - p_.x[j];
+    const Vec3 dv = p_.v[i] - p_.v[j];
+    batch.rx[l] = dx.x; batch.ry[l] = dx.y; batch.rz[l] = dx.z;
+    batch.vx[l] = dv.x; batch.vy[l] = dv.y; batch.vz[l] = dv.z;
     const Vec3& w1 = p_.omega[i];
     const Vec3& w2 = p_.omega[j];
-    batch.w1x[n] = w1.x; batch.w1y[n] = w1.y; batch.w1z[n] = w1.z;
-    batch.w2x[n] = w2.x; batch.w2y[n] = w2.y; batch.w2z[n] = w2.z;
-    batch.set_state(n, states_[k]);
-    shifts[n] = im.shift;
-    lane_of[k - k_first] = n++;
+    batch.w1x[l] = w1.x; batch.w1y[l] = w1.y; batch.w1z[l] = w1.z;
+    batch.w2x[l] = w2.x; batch.w2y[l] = w2.y; batch.w2z[l] = w2.z;
   }
-  physics::step_bonded_batch(pair_table_[0], damping_table_[0], dt_drift, batch, n);
-  // The contacts whose one event is a rolling slip, again from their states before the step.
+  physics::step_bonded_batch_in_box(pair_table_[0], damping_table_[0], dt_drift, batch, contacts_.states_from(k_first), n,
+                                    box_.length(), box_.length_rate());
+  // The contacts whose one event is a rolling slip, again from their states before the step
+  // (which the batch left in the table).
   int m = 0;
-  for (std::size_t k = k_first; k < k_last; ++k) {
-    const int l = lane_of[k - k_first];
-    if (l < 0 || batch.needs_scalar[l] != 2.0) continue;
+  for (int l = 0; l < n; ++l) {
+    if (batch.needs_scalar[l] != 2.0) continue;
     slips.rx[m] = batch.rx[l]; slips.ry[m] = batch.ry[l]; slips.rz[m] = batch.rz[l];
     slips.vx[m] = batch.vx[l]; slips.vy[m] = batch.vy[l]; slips.vz[m] = batch.vz[l];
-    slips.r1[m] = batch.r1[l]; slips.r2[m] = batch.r2[l];
     slips.w1x[m] = batch.w1x[l]; slips.w1y[m] = batch.w1y[l]; slips.w1z[m] = batch.w1z[l];
     slips.w2x[m] = batch.w2x[l]; slips.w2y[m] = batch.w2y[l]; slips.w2z[m] = batch.w2z[l];
-    slips.set_state(m, states_[k]);
+    slips.set_state(m, contacts_.state(k_first + static_cast<std::size_t>(l)));
     slip_lane_of[l] = m++;
   }
   if (m > 0) physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
-  return n;
 }
 
 void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
@@ -480,8 +476,10 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
     }
     physics::BondedBatch& batch = batches_[2 * static_cast<std::size_t>(t)];
     physics::BondedBatch& slips = batches_[2 * static_cast<std::size_t>(t) + 1];
-    std::array<int, 3> shifts[physics::BondedBatch::kCapacity];
-    int lane_of[physics::BondedBatch::kCapacity], slip_lane_of[physics::BondedBatch::kCapacity];
+    if (use_batch)  // one species: every lane has the same radii
+      for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
+        batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
+    int slip_lane_of[physics::BondedBatch::kCapacity];
     for (std::size_t b = b_first; b < b_last; ++b) {
       BlockSums sums{};
       const std::size_t k_end = block_begin_[b + 1];
@@ -489,7 +487,7 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
       // (step_batch), then every pair of the chunk is summed in pair order as before.
       for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
         const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
-        if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, shifts, lane_of, slips, slip_lane_of);
+        if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
         for (std::size_t k = k_chunk; k < k_chunk_end; ++k) {
           const std::uint32_t i = pairs[k].i, j = pairs[k].j;
           const bool shared_i = any_shared && shared_[i], shared_j = any_shared && shared_[j];
@@ -526,9 +524,8 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
           };
           // A contact stepped by a batch: no losses but the rolling slip's (the one-contact path
           // adds zeros for the others, which leaves sums of non-negative terms bit for bit as
-          // they are).
+          // they are). Its state is in the table already.
           auto take_lane = [&](const physics::BondedBatch& bb, int l, const std::array<int, 3>& shift) {
-            states_[k] = bb.state(l);
             if (slot) work_[k].active = 1;
             const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
             const bool across = (shift[0] | shift[1] | shift[2]) != 0;
@@ -536,14 +533,21 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
                        {bb.e_normal[l], bb.e_sliding[l], bb.e_rolling[l], bb.e_twisting[l]}, bb.damping_power[l] * dt_drift,
                        across ? boundary_power_of(f, shift) : 0.0);
           };
-          const int lane = use_batch ? lane_of[k - k_chunk] : -1;
-          if (lane >= 0 && batch.needs_scalar[lane] == 0.0) {
-            take_lane(batch, lane, shifts[lane]);
+          // The image shift the batch found for lane l (small integers, exact as doubles).
+          auto batch_shift = [&](int l) {
+            return std::array<int, 3>{static_cast<int>(batch.sx[l]), static_cast<int>(batch.sy[l]), static_cast<int>(batch.sz[l])};
+          };
+          // Lanes of pairs apart are marked 1, and go through evaluate_pair (which forms contacts).
+          const int lane = static_cast<int>(k - k_chunk);
+          if (use_batch && batch.needs_scalar[lane] == 0.0) {
+            take_lane(batch, lane, batch_shift(lane));
             continue;
           }
-          if (lane >= 0 && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
-            sums.lost.rolling += slips.loss_rolling[slip_lane_of[lane]];
-            take_lane(slips, slip_lane_of[lane], shifts[lane]);
+          if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
+            const int m = slip_lane_of[lane];
+            sums.lost.rolling += slips.loss_rolling[m];
+            contacts_.set_state(k, slips.state(m));
+            take_lane(slips, m, batch_shift(lane));
             continue;
           }
           PairOutcome o;
@@ -652,7 +656,7 @@ double Simulation::filling_factor() const {
 }
 
 std::size_t Simulation::contact_count() const {
-  return static_cast<std::size_t>(std::count(bonded_.begin(), bonded_.end(), std::uint8_t{1}));
+  return contacts_.bonded_count();
 }
 
 Vec3 Simulation::linear_momentum() const {

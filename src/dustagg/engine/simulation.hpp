@@ -12,6 +12,7 @@
 #include "dustagg/box/periodic_box.hpp"
 #include "dustagg/neighbor/verlet_list.hpp"
 #include "dustagg/physics/contact_law.hpp"
+#include "dustagg/engine/contact_table.hpp"
 #include "dustagg/physics/contact_step_batch.hpp"
 #include "dustagg/physics/material.hpp"
 #include "dustagg/state/energy_ledger.hpp"
@@ -113,8 +114,7 @@ class Simulation {
 
   // Contact table: neighbour pairs, whether each is bonded, and its state.
   const std::vector<NeighborPair>& pairs() const { return neighbors_.pairs(); }
-  const std::vector<std::uint8_t>& bonded() const { return bonded_; }
-  const std::vector<physics::ContactState>& contact_states() const { return states_; }
+  const ContactTable& contacts() const { return contacts_; }
   const VerletList& neighbor_list() const { return neighbors_; }
 
  private:
@@ -140,8 +140,7 @@ class Simulation {
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m, 1/I per particle: the kicks multiply
 
   VerletList neighbors_;
-  std::vector<std::uint8_t> bonded_;              // parallel to neighbors_.pairs()
-  std::vector<physics::ContactState> states_;     // parallel to neighbors_.pairs()
+  ContactTable contacts_;  // parallel to neighbors_.pairs()
 
   EnergyLedger ledger_;
   physics::ContactEnergy elastic_;
@@ -178,12 +177,12 @@ class Simulation {
     double boundary_power = 0.0;  // F_on_1 . (k o dL/dt) of a pair across the boundary [W]
   };
   bool evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out);
-  // The batch path: the bonded pairs of [k_first, k_last) go into `batch` (lane_of[k - k_first]
-  // is a pair's lane, -1 for a pair not in it) and are stepped together; returns the lane count.
-  // Contacts whose one event is a rolling slip go into `slips` (slip_lane_of[lane] is their
-  // lane there) and are stepped through it together.
-  int step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
-                 std::array<int, 3>* shifts, int* lane_of, physics::BondedBatch& slips, int* slip_lane_of);
+  // The batch path: the pairs of [k_first, k_last) go into `batch`, pair k in lane k - k_first
+  // (a contact where the pair is bonded), and are stepped together, their states in the
+  // table in place; the batch takes the minimum image (its lanes' shifts sx, sy, sz). Contacts whose one event is a rolling slip go into `slips`
+  // (slip_lane_of[lane] is their lane there) and are stepped through it together.
+  void step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
+                  physics::BondedBatch& slips, int* slip_lane_of);
   double boundary_power_of(const Vec3& force_on_1, const std::array<int, 3>& shift) const;
   std::vector<physics::BondedBatch> batches_;  // two per thread: the common path, the rolling slips
   struct PairWork {  // a pair's force slot, for the gather of phase 2 (several threads)

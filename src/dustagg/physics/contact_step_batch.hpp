@@ -11,23 +11,49 @@
 // it instead, from the state it had before the batch. test_contact_step.cpp holds the two equal bit for bit.
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "dustagg/physics/contact_step.hpp"
 
 namespace dustagg::physics {
 
+// The states of consecutive contacts, one array per component: a batch's own arrays, or the
+// engine's contact table in pair order (engine/contact_table.hpp), which the batch then reads
+// and writes in place.
+struct ContactStateArrays {
+  double *n1x, *n1y, *n1z;  // pointer fixed in body 1 (unit)
+  double *n2x, *n2y, *n2z;  // pointer fixed in body 2 (unit)
+  double *twist, *x_jkr;    // twisting angle [rad], a/a0 at the last evaluation
+
+  ContactState get(std::ptrdiff_t l) const {
+    return {{n1x[l], n1y[l], n1z[l]}, {n2x[l], n2y[l], n2z[l]}, twist[l], x_jkr[l]};
+  }
+  void put(std::ptrdiff_t l, const ContactState& s) const {
+    n1x[l] = s.n1.x; n1y[l] = s.n1.y; n1z[l] = s.n1.z;
+    n2x[l] = s.n2.x; n2y[l] = s.n2.y; n2z[l] = s.n2.z;
+    twist[l] = s.twist_rad; x_jkr[l] = s.x_jkr;
+  }
+  ContactStateArrays offset(std::ptrdiff_t k) const {
+    return {n1x + k, n1y + k, n1z + k, n2x + k, n2y + k, n2z + k, twist + k, x_jkr + k};
+  }
+};
+
 // Structure of arrays: inputs (geometry, angular velocities, the contact's state before the
 // step), then outputs (the state after it, forces, energies), per contact.
 struct BondedBatch {
   static constexpr int kCapacity = 64;
-  // in
+  // in: r12 and v12 of the image, or (for the engine's batch, which takes the minimum image
+  // itself) x1 - x2 and v1 - v2, which that batch replaces by the image's
   alignas(64) double rx[kCapacity], ry[kCapacity], rz[kCapacity];  // r12 = x1 - x2 (image) [m]
   alignas(64) double vx[kCapacity], vy[kCapacity], vz[kCapacity];  // v12 (image velocity) [m/s]
+  alignas(64) double sx[kCapacity], sy[kCapacity], sz[kCapacity];  // out there: the image shift k
   alignas(64) double r1[kCapacity], r2[kCapacity];                 // radii [m]
   alignas(64) double w1x[kCapacity], w1y[kCapacity], w1z[kCapacity];  // omega of 1 [rad/s]
   alignas(64) double w2x[kCapacity], w2y[kCapacity], w2z[kCapacity];  // omega of 2 [rad/s]
-  // in and out: the contact state
+  alignas(64) double in_contact[kCapacity];  // 1 for a lane that holds a contact, 0 to skip it
+  // in and out: the contact state, where step_bonded_batch is not given the table's
   alignas(64) double n1x[kCapacity], n1y[kCapacity], n1z[kCapacity];
   alignas(64) double n2x[kCapacity], n2y[kCapacity], n2z[kCapacity];
   alignas(64) double twist[kCapacity], x_jkr[kCapacity];
@@ -38,20 +64,18 @@ struct BondedBatch {
   alignas(64) double e_normal[kCapacity], e_sliding[kCapacity], e_rolling[kCapacity], e_twisting[kCapacity];  // [J]
   alignas(64) double damping_power[kCapacity];                           // [W]
   alignas(64) double loss_rolling[kCapacity];  // step_rolling_slip_batch only: the slip's loss [J]
-  // 0 where the step is done. Otherwise nothing else in the lane is meaningful and the
-  // contact restarts from the state it had before (which the caller keeps): 2 where its one
-  // event is a rolling slip (step_rolling_slip_batch does it), 1 otherwise
-  // (step_bonded_contact does it).
+  // 0 where the step is done (the lane's state then holds the state after it). Otherwise the
+  // outputs of the lane are not meaningful and its state is left as it was before the step,
+  // from which the contact restarts: 2 where its one event is a rolling slip
+  // (step_rolling_slip_batch does it), 1 otherwise (step_bonded_contact does it, and every lane
+  // with in_contact 0 is marked 1).
   alignas(64) double needs_scalar[kCapacity];
 
+  ContactStateArrays own_states() { return {n1x, n1y, n1z, n2x, n2y, n2z, twist, x_jkr}; }
   ContactState state(int l) const {
     return {{n1x[l], n1y[l], n1z[l]}, {n2x[l], n2y[l], n2z[l]}, twist[l], x_jkr[l]};
   }
-  void set_state(int l, const ContactState& s) {
-    n1x[l] = s.n1.x; n1y[l] = s.n1.y; n1z[l] = s.n1.z;
-    n2x[l] = s.n2.x; n2y[l] = s.n2.y; n2z[l] = s.n2.z;
-    twist[l] = s.twist_rad; x_jkr[l] = s.x_jkr;
-  }
+  void set_state(int l, const ContactState& s) { own_states().put(l, s); }
   ContactForces forces(int l) const {
     ContactForces f;
     f.force_on_1 = {fx[l], fy[l], fz[l]};
@@ -68,17 +92,35 @@ namespace detail {
 // The batch's loop: without kRollingSlip the common path (no clamp); with it the path of
 // contacts whose one event is a rolling slip (which is most of the rest: a relaxing network
 // slips in 10% of its contact steps, 90% of them by rolling alone).
-template <bool kRollingSlip>
-inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, double dt, BondedBatch& b, int n) {
+// With kMinimumImage the lanes hold x1 - x2 and v1 - v2, and the loop first takes the minimum
+// image in a box of `length` whose faces move at `length_rate` (PeriodicBox::minimum_image
+// and image_velocity, the same operations without branches), writing the image's r12, v12
+// and shift back into the lane.
+template <bool kRollingSlip, bool kMinimumImage>
+inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, double dt, BondedBatch& b,
+                             const ContactStateArrays states, int n, const Vec3& length, const Vec3& length_rate) {
 #pragma GCC ivdep
   for (int l = 0; l < n; ++l) {
+    if constexpr (kMinimumImage) {
+      auto image = [](double& d, double& dv, double& shift, double length, double rate) {
+        const std::int64_t inside = std::abs(d) <= 0.5 * length;
+        const double k = std::nearbyint(d / length);
+        d = inside ? d : d - k * length;
+        shift = inside ? 0.0 : k;
+        dv = dv - shift * rate;
+      };
+      image(b.rx[l], b.vx[l], b.sx[l], length.x, length_rate.x);
+      image(b.ry[l], b.vy[l], b.sy[l], length.y, length_rate.y);
+      image(b.rz[l], b.vz[l], b.sz[l], length.z, length_rate.z);
+    }
     const PairGeometry g{{b.rx[l], b.ry[l], b.rz[l]}, {b.vx[l], b.vy[l], b.vz[l]}, b.r1[l], b.r2[l]};
     const Vec3 omega1{b.w1x[l], b.w1y[l], b.w1z[l]}, omega2{b.w2x[l], b.w2y[l], b.w2z[l]};
-    ContactState s = b.state(l);
+    const ContactState before = states.get(l);
+    ContactState s = before;
     const BondedKinematics k = bonded_kinematics(g);
     // Flags as 64-bit integers, the width of a double lane (bools would make the vectoriser
     // pick byte lanes and give up).
-    std::int64_t common = !is_broken(pc, k.delta);
+    std::int64_t common = static_cast<std::int64_t>(b.in_contact[l] != 0.0) & static_cast<std::int64_t>(!is_broken(pc, k.delta));
 
     // The JKR root: step_bonded_contact's loop returns after the first or the second Halley
     // step when they converge (and stays in the safe region in between); else the scalar step.
@@ -121,9 +163,13 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
     ContactForces f;
     bonded_forces(pc, damping_coeff, g, k, y, w_n, zeta, xi, s, f);
 
+    const std::int64_t done = kRollingSlip ? common : common & (1 - rolls);
     if constexpr (kRollingSlip) b.needs_scalar[l] = common ? 0.0 : 1.0;
-    else b.needs_scalar[l] = (common & (1 - rolls)) ? 0.0 : (common ? 2.0 : 1.0);
-    b.set_state(l, s);
+    else b.needs_scalar[l] = done ? 0.0 : (common ? 2.0 : 1.0);
+    // Where the step is not done the state stays as it was: the contact restarts from it.
+    states.put(l, {{done ? s.n1.x : before.n1.x, done ? s.n1.y : before.n1.y, done ? s.n1.z : before.n1.z},
+                   {done ? s.n2.x : before.n2.x, done ? s.n2.y : before.n2.y, done ? s.n2.z : before.n2.z},
+                   done ? s.twist_rad : before.twist_rad, done ? s.x_jkr : before.x_jkr});
     b.fx[l] = f.force_on_1.x; b.fy[l] = f.force_on_1.y; b.fz[l] = f.force_on_1.z;
     b.t1x[l] = f.torque_on_1.x; b.t1y[l] = f.torque_on_1.y; b.t1z[l] = f.torque_on_1.z;
     b.t2x[l] = f.torque_on_2.x; b.t2y[l] = f.torque_on_2.y; b.t2z[l] = f.torque_on_2.z;
@@ -135,16 +181,28 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
 
 }  // namespace detail
 
-// Steps contacts 0..n-1 of the batch (n <= kCapacity), all with the pair constants pc, on the
-// common path; marks the others 2 (a rolling slip alone) or 1.
+// The engine's batch: steps the contacts of lanes 0..n-1 (n <= kCapacity) with in_contact 1,
+// all with the pair constants pc, on the common path, their states read from and written to
+// `states` (lane l at states[l]); marks the others 2 (a rolling slip alone) or 1. The lanes
+// hold x1 - x2 and v1 - v2; the minimum image in the box of `length` moving at `length_rate`
+// replaces them (and gives the shift) in every lane.
+inline void step_bonded_batch_in_box(const PairConstants& pc, double damping_coeff, double dt, BondedBatch& b,
+                                     const ContactStateArrays states, int n, const Vec3& length, const Vec3& length_rate) {
+  detail::step_batch_lanes<false, true>(pc, damping_coeff, dt, b, states, n, length, length_rate);
+}
+
+// The same with every lane 0..n-1 a contact, its state in the batch's own arrays.
 inline void step_bonded_batch(const PairConstants& pc, double damping_coeff, double dt, BondedBatch& b, int n) {
-  detail::step_batch_lanes<false>(pc, damping_coeff, dt, b, n);
+  for (int l = 0; l < n; ++l) b.in_contact[l] = 1.0;
+  detail::step_batch_lanes<false, false>(pc, damping_coeff, dt, b, b.own_states(), n, {}, {});
 }
 
 // Steps contacts 0..n-1, each given the state it had before (contacts step_bonded_batch
-// marked 2), through a rolling slip; marks 1 any that turns out to need more.
+// marked 2) in the batch's own arrays, through a rolling slip; marks 1 any that turns out to
+// need more.
 inline void step_rolling_slip_batch(const PairConstants& pc, double damping_coeff, double dt, BondedBatch& b, int n) {
-  detail::step_batch_lanes<true>(pc, damping_coeff, dt, b, n);
+  for (int l = 0; l < n; ++l) b.in_contact[l] = 1.0;
+  detail::step_batch_lanes<true, false>(pc, damping_coeff, dt, b, b.own_states(), n, {}, {});
 }
 
 }  // namespace dustagg::physics
