@@ -415,6 +415,14 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
                             physics::BondedBatch& slips, int* slip_lane_of) {
   const auto& pairs = neighbors_.pairs();
   const int n = static_cast<int>(k_last - k_first);
+  // The next chunk's states, which the batch reads and writes after this one: a prefetch
+  // into the cache while this chunk runs (the table outgrows the cache for N >~ 10^4).
+  if (k_last + physics::BondedBatch::kCapacity <= contacts_.size()) {
+    const physics::ContactStateArrays next = contacts_.states_from(k_last);
+    for (int l = 0; l < physics::BondedBatch::kCapacity; l += 8)
+      for (double* a : {next.n1x, next.n1y, next.n1z, next.n2x, next.n2y, next.n2z, next.twist, next.x_jkr})
+        __builtin_prefetch(a + l, 1);
+  }
   for (int l = 0; l < n; ++l) {
     const std::size_t k = k_first + static_cast<std::size_t>(l);
     // A pair apart keeps its lane, skipped (its state is not touched).
