@@ -83,6 +83,15 @@ RandomContact random_contact(RandomGenerator& rng, const PairConstants& pc, doub
   return c;
 }
 
+// The pair constants of two ice monomers, the fiducial time step and damping.
+struct IceContacts {
+  MaterialInputs ice = ice_preset();
+  PairConstants pc = derive_pair_constants(ice, ice);
+  double r = ice.radius_m;
+  double dt = 0.1 * pc.t_c;
+  double damping = damping_coefficient(pc, 0.01);
+};
+
 // A jostled cluster (contacts form, break, slide, roll and twist) in a box stretching in x and
 // shrinking in z, on the settings `tweak` makes.
 template <class Tweak>
@@ -101,11 +110,9 @@ Simulation stretching_cluster(std::size_t n, std::uint64_t seed, double box_r0, 
 // displaced up to several critical displacements (so that each clamp acts in part of them),
 // twists up to twice critical, spins and relative velocities of a ringing contact.
 TEST(ContactStep, AgreesWithThePlainCompositionToRounding) {
-  const MaterialInputs ice = ice_preset();
-  const PairConstants pc = derive_pair_constants(ice, ice);
-  const double r = ice.radius_m;
-  const double dt = 0.1 * pc.t_c;
-  const double damping = damping_coefficient(pc, 0.01);
+  const IceContacts ice;
+  const PairConstants& pc = ice.pc;
+  const double r = ice.r, dt = ice.dt, damping = ice.damping;
   RandomGenerator rng(2024, RandomStream::TestCluster);
   int broken = 0, slid = 0, rolled = 0, twisted = 0, near_fold = 0;
   for (int trial = 0; trial < 20000; ++trial) {
@@ -212,11 +219,9 @@ void load_lane(BondedBatch& b, int l, const RandomContact& c) {
 }  // namespace
 
 TEST(ContactStep, BatchEqualsTheOneContactStepBitForBit) {
-  const MaterialInputs ice = ice_preset();
-  const PairConstants pc = derive_pair_constants(ice, ice);
-  const double r = ice.radius_m;
-  const double dt = 0.1 * pc.t_c;
-  const double damping = damping_coefficient(pc, 0.01);
+  const IceContacts ice;
+  const PairConstants& pc = ice.pc;
+  const double r = ice.r, dt = ice.dt, damping = ice.damping;
   RandomGenerator rng(77, RandomStream::TestCluster);
   int common = 0, slipped = 0, handed_back = 0, fast_spins_handed_back = 0;
   BondedBatch batch, slips;
@@ -269,11 +274,9 @@ TEST(ContactStep, BatchEqualsTheOneContactStepBitForBit) {
 // one-contact step on that geometry. Lanes that hold no contact are skipped: their states
 // stay as they were. Handed-back lanes keep their states from before the step too.
 TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
-  const MaterialInputs ice = ice_preset();
-  const PairConstants pc = derive_pair_constants(ice, ice);
-  const double r = ice.radius_m;
-  const double dt = 0.1 * pc.t_c;
-  const double damping = damping_coefficient(pc, 0.01);
+  const IceContacts ice;
+  const PairConstants& pc = ice.pc;
+  const double r = ice.r, dt = ice.dt, damping = ice.damping;
   const PeriodicBox box({13.7 * r, 9.1 * r, 11.3 * r}, {0.3, -0.1, 0.05});
   RandomGenerator rng(78, RandomStream::TestCluster);
   BondedBatch batch;
