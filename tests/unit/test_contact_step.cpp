@@ -5,10 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "dustagg/box/periodic_box.hpp"
 #include "dustagg/core/random.hpp"
+#include "dustagg/engine/contact_table.hpp"
 #include "dustagg/io/checksum.hpp"
 #include "dustagg/io/state_file.hpp"
 #include "dustagg/physics/contact_step.hpp"
@@ -280,7 +280,9 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
   const PeriodicBox box({13.7 * r, 9.1 * r, 11.3 * r}, {0.3, -0.1, 0.05});
   RandomGenerator rng(78, RandomStream::TestCluster);
   BondedBatch batch;
-  ContactState table[BondedBatch::kCapacity];
+  ContactTable table;  // the engine's table: the batch steps its states in place
+  table.assign(BondedBatch::kCapacity);
+  ContactState before[BondedBatch::kCapacity];
   int stepped = 0, shifted = 0, skipped = 0;
   for (int round = 0; round < 100; ++round) {
     RandomContact c[BondedBatch::kCapacity];
@@ -288,7 +290,8 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
     for (int l = 0; l < BondedBatch::kCapacity; ++l) {
       c[l] = random_contact(rng, pc, r, rng.uniform() < 0.5 ? 0.3 : 3.0);
       load_lane(batch, l, c[l]);
-      table[l] = c[l].s;
+      before[l] = c[l].s;
+      table.set_state(static_cast<std::size_t>(l), c[l].s);
       batch.in_contact[l] = rng.uniform() < 0.1 ? 0.0 : 1.0;
       // The second monomer in a random image: x1 - x2 and v1 - v2 as the engine has them.
       for (int a = 0; a < 3; ++a) k[l][a] = static_cast<int>(std::floor(3.0 * rng.uniform())) - 1;
@@ -303,11 +306,7 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
       c[l].g.v12 = box.image_velocity(dv, im.shift);
       k[l] = im.shift;
     }
-    std::vector<double> comp[8];
-    for (auto& v : comp) v.resize(BondedBatch::kCapacity);
-    const ContactStateArrays states{comp[0].data(), comp[1].data(), comp[2].data(), comp[3].data(), comp[4].data(), comp[5].data(), comp[6].data(), comp[7].data()};
-    for (int l = 0; l < BondedBatch::kCapacity; ++l) states.put(l, table[l]);
-    step_bonded_batch_in_box(pc, damping, dt, batch, states, BondedBatch::kCapacity, box.length(), box.length_rate());
+    step_bonded_batch_in_box(pc, damping, dt, batch, table.states_from(0), BondedBatch::kCapacity, box.length(), box.length_rate());
     for (int l = 0; l < BondedBatch::kCapacity; ++l) {
       EXPECT_TRUE(same_bits(Vec3{batch.rx[l], batch.ry[l], batch.rz[l]}, c[l].g.r12)) << l;
       EXPECT_TRUE(same_bits(Vec3{batch.vx[l], batch.vy[l], batch.vz[l]}, c[l].g.v12)) << l;
@@ -315,17 +314,17 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
       EXPECT_EQ(batch.sy[l], k[l][1]);
       EXPECT_EQ(batch.sz[l], k[l][2]);
       shifted += (k[l][0] | k[l][1] | k[l][2]) != 0;
-      const ContactState after = states.get(l);
+      const ContactState after = table.state(static_cast<std::size_t>(l));
       if (batch.in_contact[l] == 0.0) {
         ASSERT_EQ(batch.needs_scalar[l], 1.0);
         ++skipped;
       }
       if (batch.needs_scalar[l] != 0.0) {  // skipped or handed back: the state as it was
-        EXPECT_TRUE(same_bits(after.n1, table[l].n1) && same_bits(after.n2, table[l].n2) &&
-                    same_bits(after.twist_rad, table[l].twist_rad) && same_bits(after.x_jkr, table[l].x_jkr)) << l;
+        EXPECT_TRUE(same_bits(after.n1, before[l].n1) && same_bits(after.n2, before[l].n2) &&
+                    same_bits(after.twist_rad, before[l].twist_rad) && same_bits(after.x_jkr, before[l].x_jkr)) << l;
         continue;
       }
-      ContactState s = table[l];
+      ContactState s = before[l];
       const BondedStep one = step_bonded_contact(pc, damping, c[l].g, c[l].w1, c[l].w2, dt, s);
       ASSERT_FALSE(one.broken);
       batch.set_state(l, after);  // expect_same_step reads the batch's own state arrays, unused here

@@ -426,8 +426,9 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
   for (int l = 0; l < n; ++l) {
     const std::size_t k = k_first + static_cast<std::size_t>(l);
     // A pair apart keeps its lane, skipped (its state is not touched).
-    batch.in_contact[l] = contacts_.bonded(k) ? 1.0 : 0.0;
-    if (!contacts_.bonded(k)) continue;
+    const bool bonded = contacts_.bonded(k);
+    batch.in_contact[l] = bonded ? 1.0 : 0.0;
+    if (!bonded) continue;
     const std::uint32_t i = pairs[k].i, j = pairs[k].j;
     // The batch takes the minimum image and the image velocity as evaluate_pair() does.
     const Vec3 dx = p_.x[i] - p_.x[j];

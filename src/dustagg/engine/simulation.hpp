@@ -179,8 +179,9 @@ class Simulation {
   bool evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out);
   // The batch path: the pairs of [k_first, k_last) go into `batch`, pair k in lane k - k_first
   // (a contact where the pair is bonded), and are stepped together, their states in the
-  // table in place; the batch takes the minimum image (its lanes' shifts sx, sy, sz). Contacts whose one event is a rolling slip go into `slips`
-  // (slip_lane_of[lane] is their lane there) and are stepped through it together.
+  // table in place; the batch takes the minimum image (its lanes' shifts sx, sy, sz).
+  // Contacts whose one event is a rolling slip go into `slips` (slip_lane_of[lane] is their
+  // lane there) and are stepped through it together.
   void step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
                   physics::BondedBatch& slips, int* slip_lane_of);
   double boundary_power_of(const Vec3& force_on_1, const std::array<int, 3>& shift) const;

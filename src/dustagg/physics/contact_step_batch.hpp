@@ -164,8 +164,7 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
     bonded_forces(pc, damping_coeff, g, k, y, w_n, zeta, xi, s, f);
 
     const std::int64_t done = kRollingSlip ? common : common & (1 - rolls);
-    if constexpr (kRollingSlip) b.needs_scalar[l] = common ? 0.0 : 1.0;
-    else b.needs_scalar[l] = done ? 0.0 : (common ? 2.0 : 1.0);
+    b.needs_scalar[l] = done ? 0.0 : ((!kRollingSlip && common) ? 2.0 : 1.0);
     // Where the step is not done the state stays as it was: the contact restarts from it.
     states.put(l, {{done ? s.n1.x : before.n1.x, done ? s.n1.y : before.n1.y, done ? s.n1.z : before.n1.z},
                    {done ? s.n2.x : before.n2.x, done ? s.n2.y : before.n2.y, done ? s.n2.z : before.n2.z},
