@@ -86,6 +86,7 @@ add_library(dustagg_core
   src/dustagg/box/periodic_box.cpp
   src/dustagg/neighbor/verlet_list.cpp
   src/dustagg/engine/simulation.cpp
+  src/dustagg/engine/contact_pass.cpp
   src/dustagg/measure/thermo.cpp
   src/dustagg/io/error.cpp
   src/dustagg/io/extxyz.cpp

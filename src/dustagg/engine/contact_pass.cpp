@@ -1,0 +1,348 @@
+// The contact pass: one pass over the neighbour pairs per step that steps every contact,
+// forms new ones, and sums forces, torques, energies, losses, the virial and the boundary
+// power, with results that do not depend on the thread count (ARCHITECTURE.md, "The
+// contact table" and "Threads").
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+#include "dustagg/engine/simulation.hpp"
+#include "dustagg/physics/contact_step.hpp"
+#include "dustagg/physics/jkr.hpp"
+
+namespace dustagg {
+
+using physics::ContactState;
+using physics::PairConstants;
+using physics::PairGeometry;
+
+// One pair: rotate the pointers of a bonded pair over the drift, break, clamp, form, and
+// evaluate its forces. Returns true when the pair contributes forces; `out.lost` is always set.
+// Always inlined into the pass, for the same reason as step_bonded_contact.
+[[gnu::always_inline]] inline bool Simulation::evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out) {
+  out.lost = {};
+  const NeighborPair& pr = neighbors_.pairs()[k];
+  const std::uint32_t i = pr.i, j = pr.j;
+  const ImageVector im = box_.minimum_image(p_.x[i] - p_.x[j]);
+  // Most listed pairs are apart and stay apart: one comparison settles them.
+  const bool bonded = contacts_.bonded(k);
+  if (!bonded) {
+    const double reach = (p_.radius[i] + p_.radius[j]) * (1.0 + (initial ? settings_.initial_contact_tolerance : 0.0));
+    if (norm2(im.dr) > reach * reach) return false;
+  }
+  const std::size_t table = p_.species[i] * n_species_ + p_.species[j];
+  const PairConstants& pc = pair_table_[table];
+  const PairGeometry g{im.dr, box_.image_velocity(p_.v[i] - p_.v[j], im.shift), p_.radius[i], p_.radius[j]};
+  ContactState s = contacts_.state(k);  // stored back below wherever the pair stays or becomes a contact
+  out.r12 = g.r12;
+  out.boundary_power = 0.0;
+  const bool across = (im.shift[0] | im.shift[1] | im.shift[2]) != 0;
+  auto boundary_power = [&](const Vec3& f) { return boundary_power_of(f, im.shift); };
+
+  if (bonded && !settings_.plain_contact_pass) {
+    // The fast path: the whole step of the contact in one pass (contact_step.hpp).
+    const physics::BondedStep r =
+        physics::step_bonded_contact(pc, damping_table_[table], g, p_.omega[i], p_.omega[j], dt_drift, s);
+    out.lost.sliding = r.loss.sliding;
+    out.lost.rolling = r.loss.rolling;
+    out.lost.twisting = r.loss.twisting;
+    if (r.broken) {
+      out.lost.normal = r.normal_loss;
+      contacts_.set_bonded(k, false);
+      return false;
+    }
+    contacts_.set_state(k, s);
+    out.forces = r.forces;
+    out.lost.damping = r.forces.damping_power * dt_drift;
+    if (across) out.boundary_power = boundary_power(out.forces.force_on_1);
+    return true;
+  }
+
+  // The plain path: the pure functions of contact_law.hpp one after another (also how every
+  // contact forms).
+  const double dist = norm(g.r12);
+  const double delta = g.r1 + g.r2 - dist;
+  if (bonded) {
+    physics::advance_contact_state(s, p_.omega[i], p_.omega[j], physics::midstep_normal(g, dt_drift), dt_drift);
+    if (physics::is_broken(pc, delta)) {
+      // Breaking releases what the contact held: the JKR energy at the breaking point (the
+      // last point of the branch) and whatever the springs stored.
+      const physics::ContactEnergy springs = physics::spring_energy(pc, g, s);
+      out.lost.normal = pc.F_c * pc.delta_c * physics::jkr::energy_over_Fc_deltac(physics::jkr::kXBreak);
+      out.lost.sliding = springs.sliding;
+      out.lost.rolling = springs.rolling;
+      out.lost.twisting = springs.twisting;
+      contacts_.set_bonded(k, false);
+      return false;
+    }
+    const physics::InelasticLoss loss = physics::apply_inelastic_clamps(pc, g, s);
+    out.lost.sliding = loss.sliding;
+    out.lost.rolling = loss.rolling;
+    out.lost.twisting = loss.twisting;
+  } else {
+    const double tolerance = initial ? settings_.initial_contact_tolerance * (g.r1 + g.r2) : 0.0;
+    if (delta < -tolerance) return false;
+    // Forming: the JKR energy drops from 0 (apart) to U(delta) < 0 with no change of kinetic
+    // energy; the drop is the snap-in loss.
+    s = physics::new_contact_state(g.r12 / dist);
+    contacts_.set_bonded(k, true);
+    out.lost.normal = -physics::jkr_normal_energy(pc, std::max(delta, -pc.delta_c));
+  }
+  out.forces = physics::contact_forces(pc, damping_table_[table], g, s);  // updates the JKR warm start
+  contacts_.set_state(k, s);
+  out.lost.damping = out.forces.damping_power * dt_drift;
+  if (across) out.boundary_power = boundary_power(out.forces.force_on_1);
+  return true;
+}
+
+// Which particles need the slot gather on `threads` threads. Thread t owns the particles of
+// a contiguous range of blocks and evaluates the pairs whose first particle it owns; a
+// particle is "shared" when some pair whose first particle belongs to another thread also
+// touches it. Every other particle receives all its pairs from its own thread, in pair order.
+void Simulation::assign_owners(int threads) {
+  const std::size_t n = p_.size();
+  const std::size_t nblocks = block_begin_.size() - 1;
+  owners_for_threads_ = threads;
+  owned_blocks_.assign(static_cast<std::size_t>(threads) + 1, 0);
+  for (int t = 0; t <= threads; ++t)
+    owned_blocks_[static_cast<std::size_t>(t)] = nblocks * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+  auto owner = [&](std::size_t particle) {
+    const std::size_t b = particle / kParticleBlock;
+    int t = 0;
+    while (owned_blocks_[static_cast<std::size_t>(t) + 1] <= b) ++t;
+    return t;
+  };
+  std::vector<int> owner_of(n);
+  for (std::size_t i = 0; i < n; ++i) owner_of[i] = owner(i);
+  shared_.assign(n, 0);
+  shared_particles_.clear();
+  for (const NeighborPair& pr : neighbors_.pairs())
+    if (owner_of[pr.i] != owner_of[pr.j]) shared_[pr.j] = 1;
+  for (std::size_t i = 0; i < n; ++i)
+    if (shared_[i]) shared_particles_.push_back(static_cast<std::uint32_t>(i));
+}
+
+// One pass over the neighbour pairs, accumulating forces, torques, energies and the virial.
+double Simulation::boundary_power_of(const Vec3& f, const std::array<int, 3>& shift) const {
+  const Vec3& rate = box_.length_rate();
+  return f.x * (shift[0] * rate.x) + f.y * (shift[1] * rate.y) + f.z * (shift[2] * rate.z);
+}
+
+void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
+                            physics::BondedBatch& slips, int* slip_lane_of) {
+  const auto& pairs = neighbors_.pairs();
+  const int n = static_cast<int>(k_last - k_first);
+  // The next chunk's states, which the batch reads and writes after this one: a prefetch
+  // into the cache while this chunk runs (the table outgrows the cache for N >~ 10^4).
+  if (k_last + physics::BondedBatch::kCapacity <= contacts_.size()) {
+    const physics::ContactStateArrays next = contacts_.states_from(k_last);
+    for (int l = 0; l < physics::BondedBatch::kCapacity; l += 8)
+      for (double* a : {next.n1x, next.n1y, next.n1z, next.n2x, next.n2y, next.n2z, next.twist, next.x_jkr})
+        __builtin_prefetch(a + l, 1);
+  }
+  for (int l = 0; l < n; ++l) {
+    const std::size_t k = k_first + static_cast<std::size_t>(l);
+    // A pair apart keeps its lane, skipped (its state is not touched).
+    const bool bonded = contacts_.bonded(k);
+    batch.in_contact[l] = bonded ? 1.0 : 0.0;
+    if (!bonded) continue;
+    const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+    // The batch takes the minimum image and the image velocity as evaluate_pair() does.
+    const Vec3 dx = p_.x[i] - p_.x[j];
+    const Vec3 dv = p_.v[i] - p_.v[j];
+    batch.rx[l] = dx.x; batch.ry[l] = dx.y; batch.rz[l] = dx.z;
+    batch.vx[l] = dv.x; batch.vy[l] = dv.y; batch.vz[l] = dv.z;
+    const Vec3& w1 = p_.omega[i];
+    const Vec3& w2 = p_.omega[j];
+    batch.w1x[l] = w1.x; batch.w1y[l] = w1.y; batch.w1z[l] = w1.z;
+    batch.w2x[l] = w2.x; batch.w2y[l] = w2.y; batch.w2z[l] = w2.z;
+  }
+  physics::step_bonded_batch_in_box(pair_table_[0], damping_table_[0], dt_drift, batch, contacts_.states_from(k_first), n,
+                                    box_.length(), box_.length_rate());
+  // The contacts whose one event is a rolling slip, again from their states before the step
+  // (which the batch left in the table).
+  int m = 0;
+  for (int l = 0; l < n; ++l) {
+    if (batch.needs_scalar[l] != 2.0) continue;
+    slips.rx[m] = batch.rx[l]; slips.ry[m] = batch.ry[l]; slips.rz[m] = batch.rz[l];
+    slips.vx[m] = batch.vx[l]; slips.vy[m] = batch.vy[l]; slips.vz[m] = batch.vz[l];
+    slips.w1x[m] = batch.w1x[l]; slips.w1y[m] = batch.w1y[l]; slips.w1z[m] = batch.w1z[l];
+    slips.w2x[m] = batch.w2x[l]; slips.w2y[m] = batch.w2y[l]; slips.w2z[m] = batch.w2z[l];
+    slips.set_state(m, contacts_.state(k_first + static_cast<std::size_t>(l)));
+    slip_lane_of[l] = m++;
+  }
+  if (m > 0) physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
+}
+
+void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
+  const auto& pairs = neighbors_.pairs();
+  const int threads = thread_count();
+  if (owners_for_threads_ != threads) assign_owners(threads);
+  const bool any_shared = !shared_particles_.empty();
+  // The batch path needs one set of pair constants for the whole batch: one species.
+  const bool use_batch = settings_.batch_contact_pass && !settings_.plain_contact_pass && n_species_ == 1;
+  if (batches_.size() < 2 * static_cast<std::size_t>(threads)) batches_.resize(2 * static_cast<std::size_t>(threads));
+
+  // Phase 1, one range of blocks per thread: each pair adds its forces straight into the
+  // particles that only this thread touches (the same additions in the same pair order as on
+  // one thread) and into its slot where a shared particle needs it; each block sums its pairs'
+  // energies, losses and virial in pair order. Then the thread's own particles get their
+  // closing half kick. On one thread nothing is shared: a plain scatter.
+  const std::size_t nblocks = block_begin_.size() - 1;
+  block_sums_.resize(nblocks);
+#pragma omp parallel num_threads(threads)
+  for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
+    const std::size_t b_first = owned_blocks_[static_cast<std::size_t>(t)];
+    const std::size_t b_last = owned_blocks_[static_cast<std::size_t>(t) + 1];
+    const std::size_t i_first = std::min(b_first * kParticleBlock, p_.size());
+    const std::size_t i_last = std::min(b_last * kParticleBlock, p_.size());
+    for (std::size_t i = i_first; i < i_last; ++i) {
+      p_.force[i] = Vec3{};
+      p_.torque[i] = Vec3{};
+    }
+    physics::BondedBatch& batch = batches_[2 * static_cast<std::size_t>(t)];
+    physics::BondedBatch& slips = batches_[2 * static_cast<std::size_t>(t) + 1];
+    if (use_batch)  // one species: every lane has the same radii
+      for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
+        batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
+    int slip_lane_of[physics::BondedBatch::kCapacity];
+    for (std::size_t b = b_first; b < b_last; ++b) {
+      BlockSums sums{};
+      const std::size_t k_end = block_begin_[b + 1];
+      // In chunks of a batch's capacity: the bonded pairs of a chunk are stepped together
+      // (step_batch), then every pair of the chunk is summed in pair order as before.
+      for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
+        const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
+        if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
+        for (std::size_t k = k_chunk; k < k_chunk_end; ++k) {
+          const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+          const bool shared_i = any_shared && shared_[i], shared_j = any_shared && shared_[j];
+          const bool slot = shared_i || shared_j;
+          // What a pair that holds a contact after this step adds, in this order.
+          auto add_active = [&](const Vec3& r, const Vec3& f, const Vec3& t1, const Vec3& t2,
+                                const physics::ContactEnergy& e, double damping_loss, double boundary_power) {
+            sums.lost.damping += damping_loss;
+            sums.boundary_power += boundary_power;
+            sums.energy.normal += e.normal;
+            sums.energy.sliding += e.sliding;
+            sums.energy.rolling += e.rolling;
+            sums.energy.twisting += e.twisting;
+            sums.virial[0] += r.x * f.x;
+            sums.virial[1] += r.y * f.y;
+            sums.virial[2] += r.z * f.z;
+            sums.virial[3] += r.x * f.y;
+            sums.virial[4] += r.x * f.z;
+            sums.virial[5] += r.y * f.z;
+            if (!shared_i) {
+              p_.force[i] += f;
+              p_.torque[i] += t1;
+            }
+            if (!shared_j) {
+              p_.force[j] -= f;
+              p_.torque[j] += t2;
+            }
+            if (slot) {
+              PairWork& w = work_[k];
+              w.force_on_1 = f;
+              w.torque_on_1 = t1;
+              w.torque_on_2 = t2;
+            }
+          };
+          // A contact stepped by a batch: no losses but the rolling slip's (the one-contact path
+          // adds zeros for the others, which leaves sums of non-negative terms bit for bit as
+          // they are). Its state is in the table already.
+          auto take_lane = [&](const physics::BondedBatch& bb, int l, const std::array<int, 3>& shift) {
+            if (slot) work_[k].active = 1;
+            const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
+            const bool across = (shift[0] | shift[1] | shift[2]) != 0;
+            add_active({bb.rx[l], bb.ry[l], bb.rz[l]}, f, {bb.t1x[l], bb.t1y[l], bb.t1z[l]}, {bb.t2x[l], bb.t2y[l], bb.t2z[l]},
+                       {bb.e_normal[l], bb.e_sliding[l], bb.e_rolling[l], bb.e_twisting[l]}, bb.damping_power[l] * dt_drift,
+                       across ? boundary_power_of(f, shift) : 0.0);
+          };
+          // The image shift the batch found for lane l (small integers, exact as doubles).
+          auto batch_shift = [&](int l) {
+            return std::array<int, 3>{static_cast<int>(batch.sx[l]), static_cast<int>(batch.sy[l]), static_cast<int>(batch.sz[l])};
+          };
+          // Lanes of pairs apart are marked 1, and go through evaluate_pair (which forms contacts).
+          const int lane = static_cast<int>(k - k_chunk);
+          if (use_batch && batch.needs_scalar[lane] == 0.0) {
+            take_lane(batch, lane, batch_shift(lane));
+            continue;
+          }
+          if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
+            const int m = slip_lane_of[lane];
+            sums.lost.rolling += slips.loss_rolling[m];
+            contacts_.set_state(k, slips.state(m));
+            take_lane(slips, m, batch_shift(lane));
+            continue;
+          }
+          PairOutcome o;
+          const bool active = evaluate_pair(k, dt_drift, initial, o);
+          sums.lost.normal += o.lost.normal;
+          sums.lost.sliding += o.lost.sliding;
+          sums.lost.rolling += o.lost.rolling;
+          sums.lost.twisting += o.lost.twisting;
+          if (slot) work_[k].active = active;
+          if (!active) continue;
+          add_active(o.r12, o.forces.force_on_1, o.forces.torque_on_1, o.forces.torque_on_2, o.forces.energy, o.lost.damping,
+                     o.boundary_power);
+        }
+      }
+      block_sums_[b] = sums;
+    }
+    if (kick_dt != 0.0)
+      for (std::size_t i = i_first; i < i_last; ++i) {
+        if (any_shared && shared_[i]) continue;
+        p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
+        p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
+      }
+  }
+
+  // Phase 2 (only where particles are shared): each shared particle sums the slots of its
+  // pairs in pair order, which is again the one-thread order, then gets its half kick.
+  if (any_shared) {
+    const std::int64_t n_shared = static_cast<std::int64_t>(shared_particles_.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t s = 0; s < n_shared; ++s) {
+      const std::size_t i = shared_particles_[static_cast<std::size_t>(s)];
+      Vec3 f, t;
+      for (std::uint32_t e = pairs_of_start_[i]; e < pairs_of_start_[i + 1]; ++e) {
+        const PairWork& w = work_[pairs_of_[e].pair];
+        if (!w.active) continue;
+        if (pairs_of_[e].first) {
+          f += w.force_on_1;
+          t += w.torque_on_1;
+        } else {
+          f -= w.force_on_1;
+          t += w.torque_on_2;
+        }
+      }
+      p_.force[i] = f;
+      p_.torque[i] = t;
+      if (kick_dt != 0.0) {
+        p_.v[i] += f * (kick_dt * inv_mass_[i]);
+        p_.omega[i] += t * (kick_dt * inv_inertia_[i]);
+      }
+    }
+  }
+
+  // Phase 3: the block sums, in block order.
+  elastic_ = {};
+  virial_ = {};
+  boundary_power_ = 0.0;
+  for (const BlockSums& b : block_sums_) {
+    boundary_power_ += b.boundary_power;
+    ledger_.normal += b.lost.normal;
+    ledger_.sliding += b.lost.sliding;
+    ledger_.rolling += b.lost.rolling;
+    ledger_.twisting += b.lost.twisting;
+    ledger_.damping += b.lost.damping;
+    elastic_.normal += b.energy.normal;
+    elastic_.sliding += b.energy.sliding;
+    elastic_.rolling += b.energy.rolling;
+    elastic_.twisting += b.energy.twisting;
+    for (int c = 0; c < 6; ++c) virial_[c] += b.virial[c];
+  }
+}
+
+}  // namespace dustagg
