@@ -223,14 +223,29 @@ TEST(ContactStep, BatchEqualsTheOneContactStepBitForBit) {
   const PairConstants& pc = ice.pc;
   const double r = ice.r, dt = ice.dt, damping = ice.damping;
   RandomGenerator rng(77, RandomStream::TestCluster);
-  int common = 0, slipped = 0, handed_back = 0, fast_spins_handed_back = 0;
+  int common = 0, slipped = 0, handed_back = 0, fast_spins_handed_back = 0, turning_handed_back = 0;
   BondedBatch batch, slips;
   for (int round = 0; round < 400; ++round) {
     RandomContact c[BondedBatch::kCapacity];
+    bool turning[BondedBatch::kCapacity];
     const int n = round % 7 == 0 ? 37 : BondedBatch::kCapacity;  // partial batches too
     for (int l = 0; l < n; ++l) {
       const double u = rng.uniform();
       c[l] = random_contact(rng, pc, r, u < 0.6 ? (u < 0.3 ? 0.3 : 0.9) : 3.0, u > 0.95 ? 3e9 : 1e7, u < 0.3 ? 3.0 : -1.0);
+      turning[l] = u > 0.55 && u < 0.6;
+      if (turning[l]) {
+        // The pair turning as one body by 0.006-0.009 rad a step, and twisting from zero by
+        // half the critical angle: no slip, but the midstep normal, along which the twist
+        // grows, is off unit by 1e-5, past the series' range (the exact renormalisation).
+        const Vec3 omega = normalized(cross(c[l].g.r12, random_unit(rng))) * ((0.006 + 0.003 * rng.uniform()) / dt);
+        const Vec3 twist = normalized(c[l].g.r12) * (0.25 * pc.phi_t_crit / dt);
+        c[l].w1 = omega + twist;
+        c[l].w2 = omega - twist;
+        c[l].g.v12 = cross(omega, c[l].g.r12);
+        c[l].s.n1 = rotate(c[l].s.n1, -dt * c[l].w1);  // where the step turns them to
+        c[l].s.n2 = rotate(c[l].s.n2, -dt * c[l].w2);
+        c[l].s.twist_rad = 0.0;
+      }
       load_lane(batch, l, c[l]);
     }
     step_bonded_batch(pc, damping, dt, batch, n);
@@ -257,15 +272,18 @@ TEST(ContactStep, BatchEqualsTheOneContactStepBitForBit) {
       } else {
         ++handed_back;
         fast_spins_handed_back += norm(c[l].w1) > 1e8 || norm(c[l].w2) > 1e8;
+        turning_handed_back += turning[l] && !other_event && one.loss.rolling == 0.0;
       }
     }
   }
-  std::printf("batch: %d contacts on the common path, %d through a rolling slip, %d handed back (%d of them spinning fast)\n",
-              common, slipped, handed_back, fast_spins_handed_back);
+  std::printf("batch: %d contacts on the common path, %d through a rolling slip, %d handed back (%d of them spinning fast, "
+              "%d turning as one body with no event)\n",
+              common, slipped, handed_back, fast_spins_handed_back, turning_handed_back);
   EXPECT_GT(common, 3000);
   EXPECT_GT(slipped, 1000);
   EXPECT_GT(handed_back, 4000);
   EXPECT_GT(fast_spins_handed_back, 200);
+  EXPECT_GT(turning_handed_back, 100);
 }
 
 // The engine's batch takes the minimum image itself: given x1 - x2 and v1 - v2 of a pair
@@ -283,20 +301,41 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
   ContactTable table;  // the engine's table: the batch steps its states in place
   table.assign(BondedBatch::kCapacity);
   ContactState before[BondedBatch::kCapacity];
-  int stepped = 0, shifted = 0, skipped = 0;
+  int stepped = 0, shifted = 0, skipped = 0, handed_back_far = 0;
   for (int round = 0; round < 100; ++round) {
     RandomContact c[BondedBatch::kCapacity];
     std::array<int, 3> k[BondedBatch::kCapacity];
+    bool far[BondedBatch::kCapacity];
     for (int l = 0; l < BondedBatch::kCapacity; ++l) {
       c[l] = random_contact(rng, pc, r, rng.uniform() < 0.5 ? 0.3 : 3.0);
       load_lane(batch, l, c[l]);
       before[l] = c[l].s;
       table.set_state(static_cast<std::size_t>(l), c[l].s);
       batch.in_contact[l] = rng.uniform() < 0.1 ? 0.0 : 1.0;
-      // The second monomer in a random image: x1 - x2 and v1 - v2 as the engine has them.
-      for (int a = 0; a < 3; ++a) k[l][a] = static_cast<int>(std::floor(3.0 * rng.uniform())) - 1;
+      // Both monomers inside the box, as the engine keeps them, the pair through a random
+      // image k (+-1 where r12 points the other way, so that both fit): x1 - x2 and v1 - v2
+      // as the engine has them.
       const Vec3 L = box.length(), Ldot = box.length_rate();
-      const Vec3 dx = c[l].g.r12 + Vec3{k[l][0] * L.x, k[l][1] * L.y, k[l][2] * L.z};
+      Vec3 dx;
+      for (int a = 0; a < 3; ++a) {
+        const double r12 = c[l].g.r12[a];
+        int ka = static_cast<int>(std::floor(3.0 * rng.uniform())) - 1;
+        if (ka * r12 > 0.0) ka = -ka;
+        if (r12 == 0.0) ka = 0;
+        const double lo = std::max(-0.5 * L[a], -0.5 * L[a] - r12 - ka * L[a]);
+        const double hi = std::min(0.5 * L[a], 0.5 * L[a] - r12 - ka * L[a]);
+        double x1, x2;
+        do {
+          x2 = lo + rng.uniform() * (hi - lo);
+          x1 = x2 + r12 + ka * L[a];
+        } while (!(x1 >= -0.5 * L[a] && x1 < 0.5 * L[a] && x2 >= -0.5 * L[a] && x2 < 0.5 * L[a]));
+        dx[a] = x1 - x2;
+        k[l][a] = ka;
+      }
+      // One lane in 16 a whole box further: no pair in the engine is (|x1 - x2| < L), and the
+      // batch must hand it back rather than guess its image.
+      far[l] = rng.uniform() < 1.0 / 16.0;
+      if (far[l]) dx.y += (dx.y > 0.0 ? 1.0 : -1.0) * L.y;
       const Vec3 dv = c[l].g.v12 + Vec3{k[l][0] * Ldot.x, k[l][1] * Ldot.y, k[l][2] * Ldot.z};
       batch.rx[l] = dx.x; batch.ry[l] = dx.y; batch.rz[l] = dx.z;
       batch.vx[l] = dv.x; batch.vy[l] = dv.y; batch.vz[l] = dv.z;
@@ -308,13 +347,20 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
     }
     step_bonded_batch_in_box(pc, damping, dt, batch, table.states_from(0), BondedBatch::kCapacity, box.length(), box.length_rate());
     for (int l = 0; l < BondedBatch::kCapacity; ++l) {
+      const ContactState after = table.state(static_cast<std::size_t>(l));
+      if (far[l]) {
+        EXPECT_EQ(batch.needs_scalar[l], 1.0) << l;
+        EXPECT_TRUE(same_bits(after.n1, before[l].n1) && same_bits(after.n2, before[l].n2) &&
+                    same_bits(after.twist_rad, before[l].twist_rad) && same_bits(after.x_jkr, before[l].x_jkr)) << l;
+        ++handed_back_far;
+        continue;
+      }
       EXPECT_TRUE(same_bits(Vec3{batch.rx[l], batch.ry[l], batch.rz[l]}, c[l].g.r12)) << l;
       EXPECT_TRUE(same_bits(Vec3{batch.vx[l], batch.vy[l], batch.vz[l]}, c[l].g.v12)) << l;
       EXPECT_EQ(batch.sx[l], k[l][0]);
       EXPECT_EQ(batch.sy[l], k[l][1]);
       EXPECT_EQ(batch.sz[l], k[l][2]);
       shifted += (k[l][0] | k[l][1] | k[l][2]) != 0;
-      const ContactState after = table.state(static_cast<std::size_t>(l));
       if (batch.in_contact[l] == 0.0) {
         ASSERT_EQ(batch.needs_scalar[l], 1.0);
         ++skipped;
@@ -332,8 +378,10 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
       ++stepped;
     }
   }
-  std::printf("in a box: %d contacts stepped, %d lanes with an image shift, %d lanes skipped\n", stepped, shifted, skipped);
+  std::printf("in a box: %d contacts stepped, %d lanes with an image shift, %d lanes skipped, %d a box too far\n", stepped,
+              shifted, skipped, handed_back_far);
   EXPECT_GT(stepped, 1500);
+  EXPECT_GT(handed_back_far, 200);
   EXPECT_GT(shifted, 5000);
   EXPECT_GT(skipped, 300);
 }

@@ -31,9 +31,13 @@ namespace detail {
 // 1/sqrt(q) for q near 1 (a unit vector after rounding or one small rotation): the series
 // 1 - e/2 + 3e^2/8 with e = q - 1 is exact to rounding for |e| < 1e-6 (next term 5e^3/16).
 // Written as a selection so that a SIMD loop computes both sides and picks per lane.
-inline double inverse_norm_near_unit(double q) {
+constexpr double kNearUnit = 1e-6;  // |q - 1| below which the series is exact to rounding
+inline double inverse_norm_series(double q) {
   const double e = q - 1.0;
-  return std::abs(e) < 1e-6 ? 1.0 - e * (0.5 - 0.375 * e) : 1.0 / std::sqrt(q);
+  return 1.0 - e * (0.5 - 0.375 * e);
+}
+inline double inverse_norm_near_unit(double q) {
+  return std::abs(q - 1.0) < kNearUnit ? inverse_norm_series(q) : 1.0 / std::sqrt(q);
 }
 
 // The stable-branch root y = sqrt(a/a0) of f(y) = 2 y^4 - 4/3 y - d/6^(1/3) = 0 by Halley's
@@ -99,16 +103,19 @@ struct BondedKinematics {
 
 // Pointers and twist over the drift (advance_contact_state, midstep_normal). The midstep
 // normal n_c - (dt/2) v_perp/|r| has |.|^2 = 1 + O(dt^2): the series renormalises it.
-// `rot(v, theta)` rotates a pointer (vec3.hpp's rotate, or its small-angle branch alone).
-template <class Rotate>
+// `rot(v, theta)` rotates a pointer (vec3.hpp's rotate, or its small-angle branch alone);
+// `inv_norm(q)` is 1/sqrt(q) for q = |v|^2 near 1 (detail::inverse_norm_near_unit, or its
+// series branch alone).
+template <class Rotate, class InverseNorm>
 [[gnu::always_inline]] inline void advance_pointers(const BondedKinematics& k, const Vec3& v12, const Vec3& omega1,
-                                                    const Vec3& omega2, double dt, ContactState& s, Rotate&& rot) {
+                                                    const Vec3& omega2, double dt, ContactState& s, Rotate&& rot,
+                                                    InverseNorm&& inv_norm) {
   const Vec3 m = k.n_c - (0.5 * dt * k.inv_dist) * (v12 - k.v_n * k.n_c);
-  s.twist_rad += dot(omega1 - omega2, m) * (detail::inverse_norm_near_unit(norm2(m)) * dt);
+  s.twist_rad += dot(omega1 - omega2, m) * (inv_norm(norm2(m)) * dt);
   s.n1 = rot(s.n1, omega1 * dt);
-  s.n1 *= detail::inverse_norm_near_unit(norm2(s.n1));
+  s.n1 *= inv_norm(norm2(s.n1));
   s.n2 = rot(s.n2, omega2 * dt);
-  s.n2 *= detail::inverse_norm_near_unit(norm2(s.n2));
+  s.n2 *= inv_norm(norm2(s.n2));
 }
 
 // The sliding displacement zeta = w - (w.n_c) n_c with w = r1 n1 - r2 n2; w_n = w.n_c.
@@ -174,7 +181,9 @@ template <class Rotate>
   const bool broken = is_broken(pc, k.delta);
   const double y = broken ? 0.0 : detail::jkr_root_sqrt(k.delta / pc.delta_c, s.x_jkr);
 
-  advance_pointers(k, g.v12, omega1, omega2, dt, s, [](const Vec3& v, const Vec3& theta) { return rotate(v, theta); });
+  advance_pointers(
+      k, g.v12, omega1, omega2, dt, s, [](const Vec3& v, const Vec3& theta) { return rotate(v, theta); },
+      [](double q) { return detail::inverse_norm_near_unit(q); });
 
   if (broken) {
     const ContactEnergy springs = spring_energy(pc, g, s);

@@ -101,10 +101,16 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
                              const ContactStateArrays states, int n, const Vec3& length, const Vec3& length_rate) {
 #pragma GCC ivdep
   for (int l = 0; l < n; ++l) {
+    // Whether the lane stays on the batch's path; each part below may clear it.
+    std::int64_t common = static_cast<std::int64_t>(b.in_contact[l] != 0.0);
     if constexpr (kMinimumImage) {
-      auto image = [](double& d, double& dv, double& shift, double length, double rate) {
+      // Beyond half a box the image is k = nearbyint(d / L) = +-1 for |d| < L: exactly, as
+      // d / L then rounds into (1/2, 1] (d > L/2 is at least L/2 + ulp(L/2), and L 2^-54 is
+      // less than that ulp). So no division; a lane with |d| >= L is handed back.
+      auto image = [&common](double& d, double& dv, double& shift, double length, double rate) {
         const std::int64_t inside = std::abs(d) <= 0.5 * length;
-        const double k = std::nearbyint(d / length);
+        common &= static_cast<std::int64_t>(std::abs(d) < length);
+        const double k = d > 0.0 ? 1.0 : -1.0;
         d = inside ? d : d - k * length;
         shift = inside ? 0.0 : k;
         dv = dv - shift * rate;
@@ -120,7 +126,7 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
     const BondedKinematics k = bonded_kinematics(g);
     // Flags as 64-bit integers, the width of a double lane (bools would make the vectoriser
     // pick byte lanes and give up).
-    std::int64_t common = static_cast<std::int64_t>(b.in_contact[l] != 0.0) & static_cast<std::int64_t>(!is_broken(pc, k.delta));
+    common &= static_cast<std::int64_t>(!is_broken(pc, k.delta));
 
     // The JKR root: step_bonded_contact's loop returns after the first or the second Halley
     // step when they converge (and stays in the safe region in between); else the scalar step.
@@ -138,12 +144,20 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
     common &= usable & (conv1 | (safe1 & conv2));
     const double y = conv1 ? y1 : y2;
 
+    // Small rotations and near-unit renormalisations only (the series branches of rotate and
+    // inverse_norm_near_unit: no sqrt, no division); other lanes are handed back.
     std::int64_t small = 1;
-    advance_pointers(k, g.v12, omega1, omega2, dt, s, [&small](const Vec3& v, const Vec3& theta) {
-      const double a2 = norm2(theta);
-      small &= static_cast<std::int64_t>(a2 < kSmallRotationAngle2);
-      return rotate_with(v, theta, a2, small_angle_sin_over_a(a2), small_angle_one_minus_cos_over_a2(a2));
-    });
+    advance_pointers(
+        k, g.v12, omega1, omega2, dt, s,
+        [&small](const Vec3& v, const Vec3& theta) {
+          const double a2 = norm2(theta);
+          small &= static_cast<std::int64_t>(a2 < kSmallRotationAngle2);
+          return rotate_with(v, theta, a2, small_angle_sin_over_a(a2), small_angle_one_minus_cos_over_a2(a2));
+        },
+        [&small](double q) {
+          small &= static_cast<std::int64_t>(std::abs(q - 1.0) < detail::kNearUnit);
+          return detail::inverse_norm_series(q);
+        });
     common &= small;
 
     double w_n;
