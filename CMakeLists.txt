@@ -38,9 +38,9 @@ if(DUSTAGG_X86_64_V3 STREQUAL "AUTO")
 else()
   set(dustagg_use_v3 ${DUSTAGG_X86_64_V3})
 endif()
-# x86-64-v4 (AVX-512) on top, where the building machine has it: the same loops with the
-# AVX-512 forms of the same instructions (GCC keeps 256-bit vectors by default), 3-6% faster
-# on one core and the same bits (docs/performance.md, session 7). OFF with -DDUSTAGG_X86_64_V4=OFF.
+# x86-64-v4 (AVX-512) on top, where the building machine has it: the same loops, the batch's
+# with 512-bit vectors (8 contacts at once), 3-6% faster on one core and the same bits
+# (docs/performance.md, sessions 7 and 8). OFF with -DDUSTAGG_X86_64_V4=OFF.
 set(DUSTAGG_X86_64_V4 AUTO CACHE STRING "compile for x86-64-v4 where x86-64-v3 is used: AUTO (if this machine has it), ON or OFF")
 set_property(CACHE DUSTAGG_X86_64_V4 PROPERTY STRINGS AUTO ON OFF)
 set(dustagg_use_v4 OFF)
