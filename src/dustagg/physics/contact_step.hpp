@@ -30,7 +30,8 @@ namespace detail {
 
 // 1/sqrt(q) for q near 1 (a unit vector after rounding or one small rotation): the series
 // 1 - e/2 + 3e^2/8 with e = q - 1 is exact to rounding for |e| < 1e-6 (next term 5e^3/16).
-// Written as a selection so that a SIMD loop computes both sides and picks per lane.
+// Written as a selection so that a SIMD loop could compute both sides and pick per lane; the
+// batch (contact_step_batch.hpp) takes the series alone and hands back the lanes outside it.
 constexpr double kNearUnit = 1e-6;  // |q - 1| below which the series is exact to rounding
 inline double inverse_norm_series(double q) {
   const double e = q - 1.0;

@@ -101,7 +101,9 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
                              const ContactStateArrays states, int n, const Vec3& length, const Vec3& length_rate) {
 #pragma GCC ivdep
   for (int l = 0; l < n; ++l) {
-    // Whether the lane stays on the batch's path; each part below may clear it.
+    // Whether the lane stays on the batch's path; each part below may clear it. Flags are
+    // 64-bit integers, the width of a double lane (bools would make the vectoriser pick byte
+    // lanes and give up).
     std::int64_t common = static_cast<std::int64_t>(b.in_contact[l] != 0.0);
     if constexpr (kMinimumImage) {
       // Beyond half a box the image is k = nearbyint(d / L) = +-1 for |d| < L: exactly, as
@@ -124,8 +126,6 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
     const ContactState before = states.get(l);
     ContactState s = before;
     const BondedKinematics k = bonded_kinematics(g);
-    // Flags as 64-bit integers, the width of a double lane (bools would make the vectoriser
-    // pick byte lanes and give up).
     common &= static_cast<std::int64_t>(!is_broken(pc, k.delta));
 
     // The JKR root: step_bonded_contact's loop returns after the first or the second Halley
