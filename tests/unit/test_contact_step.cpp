@@ -348,22 +348,20 @@ TEST(ContactStep, BatchInABoxTakesTheMinimumImageOfThePeriodicBox) {
     step_bonded_batch_in_box(pc, damping, dt, batch, table.states_from(0), BondedBatch::kCapacity, box.length(), box.length_rate());
     for (int l = 0; l < BondedBatch::kCapacity; ++l) {
       const ContactState after = table.state(static_cast<std::size_t>(l));
-      if (far[l]) {
+      if (far[l]) {  // handed back, whatever image it guessed
         EXPECT_EQ(batch.needs_scalar[l], 1.0) << l;
-        EXPECT_TRUE(same_bits(after.n1, before[l].n1) && same_bits(after.n2, before[l].n2) &&
-                    same_bits(after.twist_rad, before[l].twist_rad) && same_bits(after.x_jkr, before[l].x_jkr)) << l;
         ++handed_back_far;
-        continue;
-      }
-      EXPECT_TRUE(same_bits(Vec3{batch.rx[l], batch.ry[l], batch.rz[l]}, c[l].g.r12)) << l;
-      EXPECT_TRUE(same_bits(Vec3{batch.vx[l], batch.vy[l], batch.vz[l]}, c[l].g.v12)) << l;
-      EXPECT_EQ(batch.sx[l], k[l][0]);
-      EXPECT_EQ(batch.sy[l], k[l][1]);
-      EXPECT_EQ(batch.sz[l], k[l][2]);
-      shifted += (k[l][0] | k[l][1] | k[l][2]) != 0;
-      if (batch.in_contact[l] == 0.0) {
-        ASSERT_EQ(batch.needs_scalar[l], 1.0);
-        ++skipped;
+      } else {
+        EXPECT_TRUE(same_bits(Vec3{batch.rx[l], batch.ry[l], batch.rz[l]}, c[l].g.r12)) << l;
+        EXPECT_TRUE(same_bits(Vec3{batch.vx[l], batch.vy[l], batch.vz[l]}, c[l].g.v12)) << l;
+        EXPECT_EQ(batch.sx[l], k[l][0]);
+        EXPECT_EQ(batch.sy[l], k[l][1]);
+        EXPECT_EQ(batch.sz[l], k[l][2]);
+        shifted += (k[l][0] | k[l][1] | k[l][2]) != 0;
+        if (batch.in_contact[l] == 0.0) {
+          ASSERT_EQ(batch.needs_scalar[l], 1.0);
+          ++skipped;
+        }
       }
       if (batch.needs_scalar[l] != 0.0) {  // skipped or handed back: the state as it was
         EXPECT_TRUE(same_bits(after.n1, before[l].n1) && same_bits(after.n2, before[l].n2) &&

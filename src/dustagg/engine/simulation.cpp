@@ -9,14 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "dustagg/physics/contact_step.hpp"
-#include "dustagg/physics/jkr.hpp"
-
 namespace dustagg {
 
-using physics::ContactState;
 using physics::PairConstants;
-using physics::PairGeometry;
 
 Simulation::Simulation(Particles particles, const PeriodicBox& box, const SimulationSettings& settings)
     : p_(std::move(particles)), box_(box), settings_(settings) {
