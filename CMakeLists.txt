@@ -85,6 +85,7 @@ add_library(dustagg_core
   src/dustagg/measure/structure.cpp
   src/dustagg/box/periodic_box.cpp
   src/dustagg/neighbor/verlet_list.cpp
+  src/dustagg/neighbor/spatial_order.cpp
   src/dustagg/engine/simulation.cpp
   src/dustagg/engine/contact_pass.cpp
   src/dustagg/measure/thermo.cpp

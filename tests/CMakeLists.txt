@@ -7,6 +7,7 @@ add_executable(dustagg_tests
   unit/test_conservation.cpp
   unit/test_invariance.cpp
   unit/test_box_neighbors.cpp
+  unit/test_spatial_order.cpp
   unit/test_io.cpp
   unit/test_cli.cpp
   unit/test_strength_model.cpp

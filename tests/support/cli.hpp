@@ -31,6 +31,10 @@ inline std::string slurp(const fs::path& p) {
 // passed (kept after a failure, and always with DUSTAGG_KEEP_TEST_DIRS=1, for a look inside).
 class Scratch {
  public:
+  // GoogleTest's UnitTest is a function-local static: constructed here first, it is destroyed
+  // after this object, whose destructor asks it whether every test passed. (Which static is
+  // initialised first otherwise depends on the link order of the test files.)
+  Scratch() { ::testing::UnitTest::GetInstance(); }
   void add(const fs::path& p) { paths_.push_back(p); }
   ~Scratch() {
     if (std::getenv("DUSTAGG_KEEP_TEST_DIRS") || !::testing::UnitTest::GetInstance()->Passed()) return;

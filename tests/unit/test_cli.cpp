@@ -12,7 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dustagg/core/random.hpp"
+#include "dustagg/generate/aggregate.hpp"
 #include "dustagg/io/checkpoint.hpp"
+#include "dustagg/io/extxyz.hpp"
 #include "dustagg/io/state_file.hpp"
 #include "support/cli.hpp"
 
@@ -82,6 +85,10 @@ TEST(Cli, BadInputsGiveOneLineErrors) {
       {"overlapping monomers", "[particles]\nfile=\"deep.xyz\"\n[dynamics]\nsteps=10\n", "deep.xyz:3 and line 4: monomers overlap by 0.5 of a radius"},
       {"outside the box", "[particles]\nfile=\"outside.xyz\"\n[dynamics]\nsteps=10\n", "outside.xyz:4: monomer lies outside the Lattice box"},
       {"generate n not a power of two", "[generate]\nkind=\"bcca\"\nn=100\n[dynamics]\nsteps=10\n", "power of two"},
+      {"unknown order", "[particles]\nfile=\"pair.xyz\"\norder=\"random\"\n[dynamics]\nsteps=10\n",
+       "order must be one of input, spatial, got \"random\""},
+      {"order of a state", "[particles]\nstate=\"run.state\"\norder=\"spatial\"\n[dynamics]\nsteps=10\n",
+       "[particles] order applies to file = \"...\" only"},
   };
   for (const auto& c : cases) {
     write(d / "c.toml", c.config);
@@ -198,4 +205,67 @@ TEST(Cli, SigtermWritesAStateAndStops) {
   ASSERT_EQ(run_cli("run " + (d / "more.toml").string() + " -o " + (d / "more").string(), d).code, 0);
   const auto s = nlohmann::json::parse(slurp(d / "more" / "summary.json"));
   EXPECT_GT(s["steps"].get<int>(), 10);
+}
+
+// [particles] order = "spatial" renumbers the file's monomers along a Morton curve, says so in
+// the summary, and writes input_order.tsv; the run is the input-order run relabelled (same
+// dynamics to rounding: the force sums run in another order).
+TEST(Cli, SpatialOrderRenumbersTheInputAndMapsItBack) {
+  const fs::path d = fresh_dir("spatial_order");
+  const double r = 1e-7;
+  const dustagg::Aggregate a = dustagg::generate_bcca(64, r, 2);
+  // Reversed, and moving: 0.1 m/s in random directions.
+  std::vector<dustagg::Vec3> x(a.x.rbegin(), a.x.rend()), v(x.size()), omega(x.size());
+  dustagg::RandomGenerator rng(4, dustagg::RandomStream::TestCluster);
+  for (auto& u : v) u = {rng.uniform(-0.06, 0.06), rng.uniform(-0.06, 0.06), rng.uniform(-0.06, 0.06)};
+  const double L = 40 * r;
+  write(d / "agg.xyz", dustagg::format_extxyz({L, L, L}, x, v, omega, std::vector<double>(x.size(), r)));
+  const std::string run = "[integrator]\ndamping_kn = 0.01\n[dynamics]\nsteps = 1000\n[output]\nthermo_every = 500\n";
+  write(d / "input.toml", "[particles]\nfile = \"agg.xyz\"\n" + run);
+  write(d / "spatial.toml", "[particles]\nfile = \"agg.xyz\"\norder = \"spatial\"\n" + run);
+  for (const char* c : {"input", "spatial"}) {
+    const Result res = run_cli("run " + (d / (std::string(c) + ".toml")).string() + " -o " + (d / c).string(), d);
+    ASSERT_EQ(res.code, 0) << c << ": " << res.err;
+  }
+  EXPECT_FALSE(fs::exists(d / "input" / "input_order.tsv"));
+  const auto summary = nlohmann::json::parse(slurp(d / "spatial" / "summary.json"));
+  EXPECT_NE(summary.value("particle_order", std::string()).find("spatial"), std::string::npos);
+
+  // input_order.tsv: a comment, a header, then monomer k and its index in the file.
+  std::istringstream table(slurp(d / "spatial" / "input_order.tsv"));
+  std::string line;
+  std::getline(table, line);
+  EXPECT_EQ(line[0], '#');
+  std::getline(table, line);
+  EXPECT_EQ(line, "monomer\tinput_index");
+  std::vector<std::size_t> input_index;
+  for (std::size_t k = 0; std::getline(table, line); ++k) {
+    std::istringstream row(line);
+    std::size_t monomer = 0, index = 0;
+    row >> monomer >> index;
+    ASSERT_EQ(monomer, k);
+    input_index.push_back(index);
+  }
+  ASSERT_EQ(input_index.size(), x.size());
+  std::vector<std::size_t> sorted = input_index;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
+  EXPECT_FALSE(std::is_sorted(input_index.begin(), input_index.end()));
+
+  // The runs agree monomer by monomer. A monomer moves 2e-9 m (0.02 r) in the run, so a
+  // relabelling error shows at that size; rounding in another summation order stays ~1e-6 r below.
+  const dustagg::ParticleFile in = dustagg::read_extxyz((d / "input" / "final.xyz").string());
+  const dustagg::ParticleFile sp = dustagg::read_extxyz((d / "spatial" / "final.xyz").string());
+  ASSERT_EQ(sp.position.size(), x.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    worst = std::max(worst, norm(sp.position[k] - in.position[input_index[k]]));
+    EXPECT_EQ(sp.radius[k], in.radius[input_index[k]]);
+  }
+  std::printf("largest position difference: %.3g r\n", worst / r);
+  EXPECT_LT(worst, 1e-6 * r);
+  // And the relabelling is not the identity: the input-order run's monomer k is elsewhere.
+  double moved = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) moved = std::max(moved, norm(sp.position[k] - in.position[k]));
+  EXPECT_GT(moved, r);
 }

@@ -26,6 +26,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -38,6 +39,7 @@
 #include "dustagg/io/state_file.hpp"
 #include "dustagg/io/table_writer.hpp"
 #include "dustagg/io/thermo_writer.hpp"
+#include "dustagg/neighbor/spatial_order.hpp"
 #include "dustagg/protocol/compress.hpp"
 #include "dustagg/protocol/dynamics.hpp"
 #include "dustagg/protocol/stretch.hpp"
@@ -55,7 +57,31 @@ struct Start {
   Vec3 box;
   std::string source;
   std::optional<Aggregate> generated;
+  // With [particles] order = "spatial": input_index[k] is the file's index of monomer k.
+  std::vector<std::uint32_t> input_index;
 };
+
+// Renumbers the start along a Morton curve of the positions (neighbor/spatial_order.hpp).
+void renumber_spatially(Start& s) {
+  s.input_index = morton_order(s.x);
+  auto permuted = [&](const auto& a) {
+    std::remove_cvref_t<decltype(a)> out(a.size());
+    for (std::size_t k = 0; k < a.size(); ++k) out[k] = a[s.input_index[k]];
+    return out;
+  };
+  s.x = permuted(s.x);
+  s.v = permuted(s.v);
+  s.omega = permuted(s.omega);
+  s.radius = permuted(s.radius);
+}
+
+// input_order.tsv: which monomer of the particle file each monomer of this run's files is.
+std::string format_input_order(const Start& s) {
+  std::string text = "# monomer: index in this run's files (state files, snapshots); input_index: index in " + s.source +
+                     " (its line input_index + 3)\nmonomer\tinput_index\n";
+  for (std::size_t k = 0; k < s.input_index.size(); ++k) text += std::to_string(k) + "\t" + std::to_string(s.input_index[k]) + "\n";
+  return text;
+}
 
 Start load_start(const RunConfig& cfg) {
   Start s;
@@ -102,6 +128,7 @@ Start load_start(const RunConfig& cfg) {
   }
   s.box = pf.box_length;
   s.source = cfg.particles_file;
+  if (cfg.spatial_order) renumber_spatially(s);  // after the checks, whose messages name the file's lines
   return s;
 }
 
@@ -245,6 +272,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
     for (const std::string& old : checkpoint_files(out_dir)) fs::remove(old);
     write_file_atomically((out / "config.toml").string(), config_text);
     if (start.generated) write_file_atomically((out / "initial.xyz").string(), format_aggregate_xyz(*start.generated));
+    if (!start.input_index.empty()) write_file_atomically((out / "input_order.tsv").string(), format_input_order(start));
   }
 
   std::cout << "dustagg " DUSTAGG_VERSION ": " << sim.particles().size() << " monomers (" << start.source << "), "
@@ -259,6 +287,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
     summary["material"] = cfg.material.name;
     summary["N"] = sim.particles().size();
     summary["source"] = start.source;
+    if (!start.input_index.empty()) summary["particle_order"] = "spatial (Morton curve; input_order.tsv maps back)";
     if (cfg.generate) summary["seed"] = cfg.generate->seed;
     summary["dt_s"] = sim.dt();
     summary["k_n"] = cfg.damping_kn;

@@ -179,6 +179,11 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
       throw InputError(src + ": [particles] needs exactly one of file = \"agg.xyz\" (extended XYZ) and state = \"run.state\"");
     if (has_file) c.particles_file = resolve(part.string("file", ""));
     else c.state_file = resolve(part.string("state", ""));
+    if (part.has("order")) {
+      if (has_state)
+        throw InputError(src + ": [particles] order applies to file = \"...\" only: a saved state continues in its own numbering");
+      c.spatial_order = part.string("order", "input", {"input", "spatial"}) == "spatial";
+    }
     part.reject_unknown();
   } else {
     GenerateConfig g;
@@ -286,7 +291,7 @@ std::string to_toml(const RunConfig& c) {
   else if (!c.state_file.empty())
     o << "[particles]\nstate = \"" << c.state_file << "\"\n\n";
   else
-    o << "[particles]\nfile = \"" << c.particles_file << "\"\n\n";
+    o << "[particles]\nfile = \"" << c.particles_file << "\"\n" << (c.spatial_order ? "order = \"spatial\"\n" : "") << "\n";
   o << "[integrator]\ndt_tc = " << c.dt_tc << "\ndamping_kn = " << c.damping_kn << "\nskin_r0 = " << c.skin_r0
     << "\nmax_energy_drift = " << c.max_energy_drift << "\n";
   if (c.compress)

@@ -46,6 +46,10 @@ struct RunConfig {
   physics::TwistingModulus twisting = physics::TwistingModulus::Reduced;
   std::string particles_file;  // resolved against the config's folder; empty with [generate]
   std::string state_file;      // [particles] state = ...: continue from a saved state
+  // [particles] order = "spatial": renumber the file's monomers along a Morton curve before
+  // the run (neighbor/spatial_order.hpp); every file the run writes uses the new numbering,
+  // and input_order.tsv maps it back. "input" (the default) keeps the file's order.
+  bool spatial_order = false;
   std::optional<GenerateConfig> generate;
   std::optional<CompressConfig> compress;
   std::optional<StretchConfig> stretch;
