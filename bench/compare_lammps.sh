@@ -3,20 +3,36 @@
 # number of steps and the same time step (1.9e-11 s), alternating the two codes REPS times,
 # with and without the x-stretch; prints the median particle-steps per second of each and
 # their ratio (dustagg / LAMMPS), for 1 and 2 threads/ranks.
-# Usage: bench/compare_lammps.sh [N=4096] [STEPS=20000] [REPS=3]
+# Usage: [ORDER=input|spatial|morton] bench/compare_lammps.sh [N=4096] [STEPS=20000] [REPS=3]
+# The network's generator numbers its monomers at random. LAMMPS sorts its atoms spatially by
+# itself (atom_modify sort, on by default); dustagg keeps the file's order (ORDER=input) unless
+# told to renumber it ([particles] order = "spatial": ORDER=spatial). ORDER=morton gives both
+# codes the network renumbered beforehand by bench/sort_network.py.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-N=${1:-4096}; STEPS=${2:-20000}; REPS=${3:-3}
+N=${1:-4096}; STEPS=${2:-20000}; REPS=${3:-3}; ORDER=${ORDER:-input}
 command -v lmp >/dev/null || { echo "needs LAMMPS: apt-get install lammps"; exit 1; }
 bash bench/make_networks.sh >/dev/null
-W=out/compare_lammps; mkdir -p $W
+NET=agg$N
+ORDER_KEY=""
+case $ORDER in
+  input) ;;
+  spatial) ORDER_KEY='order = "spatial"' ;;
+  morton)
+    NET=agg${N}_morton
+    [ -f bench/data/$NET.xyz ] || python3 bench/sort_network.py bench/data/agg$N.xyz bench/data/$NET.xyz
+    [ -f bench/data/data.$NET ] || python3 bench/sort_network.py bench/data/data.agg$N bench/data/data.$NET ;;
+  *) echo "ORDER must be input, spatial or morton, not '$ORDER'"; exit 1 ;;
+esac
+W=out/compare_lammps; rm -rf $W; mkdir -p $W
 cp build/dustagg $W/dustagg.bin   # a private copy: rebuilding the tree must not change it mid-run
 DT_TC=$($W/dustagg.bin info --material ice --json | /usr/bin/python3 -c "import json,sys; print(1.9e-11/json.load(sys.stdin)['t_c'])")
 for deform in 0 1; do
   vb=0; [ $deform = 1 ] && vb=0.05   # LAMMPS VBOX = dLx/dt = 0.1 m/s, i.e. v_b = 0.05 m/s per face
   cat > $W/dustagg_$deform.toml <<TOML
 [particles]
-file = "$(pwd)/bench/data/agg$N.xyz"
+file = "$(pwd)/bench/data/$NET.xyz"
+$ORDER_KEY
 [integrator]
 dt_tc = $DT_TC
 damping_kn = 0.01
@@ -29,15 +45,15 @@ TOML
   for r in $(seq $REPS); do
     for np in 1 2; do
       ( cd $W && mpirun --allow-run-as-root --oversubscribe -np $np lmp -in ../../../shared/bench/lammps/in.jkr_bench \
-          -var DATA ../../bench/data/data.agg$N -var NSTEP $STEPS -var DEFORM $deform -log none \
+          -var DATA ../../bench/data/data.$NET -var NSTEP $STEPS -var DEFORM $deform -log none \
           -screen lmp_${deform}_np$np.$r.log >/dev/null 2>&1 ) || true
       $W/dustagg.bin run $W/dustagg_$deform.toml -o $W/d_${deform}_t$np.$r --overwrite --threads $np > /dev/null
     done
   done
 done
-/usr/bin/python3 - "$W" "$N" "$STEPS" "$REPS" <<'PY'
+/usr/bin/python3 - "$W" "$N" "$STEPS" "$REPS" "$ORDER" <<'PY'
 import glob, json, re, statistics, sys
-w, n, steps, reps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+w, n, steps, reps, order = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
 for deform in (0, 1):
   for np_ in (1, 2):
     lmp = []
@@ -48,6 +64,6 @@ for deform in (0, 1):
     if not lmp or not dus:
         print(f"deform={deform} np={np_}: missing results (lammps {len(lmp)}, dustagg {len(dus)})"); continue
     ml, md = statistics.median(lmp), statistics.median(dus)
-    print(f"N={n} steps={steps} {'stretch' if deform else 'fixed box'}, {np_} rank(s)/thread(s): LAMMPS {ml:.3g}, "
+    print(f"N={n} ({order} order) steps={steps} {'stretch' if deform else 'fixed box'}, {np_} rank(s)/thread(s): LAMMPS {ml:.3g}, "
           f"dustagg {md:.3g} particle-steps/s (medians of {len(lmp)}/{len(dus)}); ratio dustagg/LAMMPS = {md/ml:.2f}")
 PY
