@@ -85,7 +85,7 @@ void Simulation::setup_species_and_neighbors() {
   }
   n_species_ = static_cast<std::uint16_t>(species.size());
   for (std::size_t i = 0; i < p_.size(); ++i) p_.species[i] = species_of_radius.at(p_.radius[i]);
-  update_inverse_masses();
+  update_per_particle_constants();
   pair_table_.resize(n_species_ * n_species_);
   damping_table_.resize(n_species_ * n_species_);
   double max_cut = 0.0;
@@ -169,17 +169,19 @@ void Simulation::rebuild_neighbors() {
   }
 }
 
-void Simulation::update_inverse_masses() {
+void Simulation::update_per_particle_constants() {
   inv_mass_.resize(p_.size());
   inv_inertia_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) {
     inv_mass_[i] = 1.0 / p_.mass[i];
     inv_inertia_[i] = 1.0 / p_.inertia[i];
   }
+  solid_volume_ = 0.0;
+  for (double r : p_.radius) solid_volume_ += 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }
 
 void Simulation::refresh() {
-  update_inverse_masses();
+  update_per_particle_constants();
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
   rebuild_neighbors();
   compute_forces(0.0, false);
@@ -324,11 +326,7 @@ Sym3 Simulation::stress() const {
   return s;
 }
 
-double Simulation::filling_factor() const {
-  double solid = 0.0;
-  for (double r : p_.radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  return solid / box_.volume();
-}
+double Simulation::filling_factor() const { return solid_volume_ / box_.volume(); }
 
 std::size_t Simulation::contact_count() const {
   return contacts_.bonded_count();

@@ -122,7 +122,8 @@ class Simulation {
   int thread_count() const;  // the threads a step uses (see min_particles_per_thread)
   void setup_species_and_neighbors();
   void rebuild_neighbors();
-  void update_inverse_masses();
+  // 1/m, 1/I and the solid volume, from the particle arrays (at setup and in refresh()).
+  void update_per_particle_constants();
   // Forces, torques, energies and the virial at the current positions; with kick_dt != 0,
   // then v += F kick_dt / m and omega += T kick_dt / I (the integrator's closing half kick).
   void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0);
@@ -138,6 +139,7 @@ class Simulation {
   std::uint64_t step_ = 0;
 
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m, 1/I per particle: the kicks multiply
+  double solid_volume_ = 0.0;  // sum of 4/3 pi r^3 [m^3]: filling_factor() runs every step
 
   VerletList neighbors_;
   ContactTable contacts_;  // parallel to neighbors_.pairs()
