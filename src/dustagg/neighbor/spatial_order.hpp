@@ -1,8 +1,8 @@
 // Numbering monomers along a space-filling curve, so that monomers close in space are close
 // in index. The contact pass walks the pairs in index order and reads both monomers of each;
 // with a local numbering the second monomer's cache lines are mostly already loaded. LAMMPS
-// sorts its atoms this way by itself (atom_modify sort); dustagg renumbers an input file once
-// when asked to ([particles] order = "spatial"), since its own BCCAs are already local.
+// sorts its atoms spatially by itself (atom_modify sort, by bins); dustagg renumbers an input
+// file once when asked to ([particles] order = "spatial"), since its own BCCAs are already local.
 #pragma once
 
 #include <cstdint>
