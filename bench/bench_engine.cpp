@@ -1,6 +1,8 @@
 // Google Benchmark cases for the engine: the contact pass, the neighbour build and a full
 // step, on a porous network at phi = 0.1 (2.46 contacts per monomer; made by
-// bench/make_networks.sh from shared/bench/lammps/gen_aggregate.py).
+// bench/make_networks.sh from shared/bench/lammps/gen_aggregate.py); and the neighbour build
+// of a BCCA in the spanning box where its compression starts (phi ~ 0.001: millions of
+// mostly empty cells).
 // Run: build/bench/dustagg_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 // Set DUSTAGG_BENCH_DATA to the folder holding agg4096.xyz and agg16384.xyz (default bench/data).
 #include <benchmark/benchmark.h>
@@ -9,7 +11,9 @@
 #include <string>
 
 #include "dustagg/engine/simulation.hpp"
+#include "dustagg/generate/aggregate.hpp"
 #include "dustagg/io/extxyz.hpp"
+#include "dustagg/protocol/compress.hpp"
 
 using namespace dustagg;
 
@@ -51,9 +55,25 @@ void BM_NeighborBuild(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(list.pairs().size());
 }
 
+void BM_NeighborBuildSparseBcca(benchmark::State& state) {
+  const physics::MaterialInputs ice = physics::ice_preset();
+  const Aggregate a = generate_bcca(static_cast<std::size_t>(state.range(0)), ice.radius_m, 1);
+  std::vector<Vec3> x = a.x;
+  const Placement placed = place_in_spanning_box(x, ice.radius_m, CompressConfig{}.initial_box_side_rg);
+  const double cutoff = 2.0 * ice.radius_m + physics::derive_pair_constants(ice, ice).delta_c;
+  VerletList list(cutoff, 0.1 * ice.radius_m);  // the engine's default skin
+  for (auto _ : state) list.build(x, placed.box);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs"] = static_cast<double>(list.pairs().size());
+  const Vec3& L = placed.box.length();
+  state.counters["cells"] = (L.x / (cutoff + 0.1 * ice.radius_m)) * (L.y / (cutoff + 0.1 * ice.radius_m)) *
+                            (L.z / (cutoff + 0.1 * ice.radius_m));
+}
+
 }  // namespace
 
 BENCHMARK(BM_Step)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactPass)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighborBuild)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighborBuildSparseBcca)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -28,24 +28,26 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box) {
     return (static_cast<std::size_t>(cz) * nc[1] + cy) * nc[0] + cx;
   };
 
-  // Counting sort of particles into cells.
+  // Counting sort of particles into cells. Cell c's members end up at
+  // cell_members_[cell_start_[c + 1] .. cell_start_[c + 2]): the counts summed into each
+  // cell's end at c + 1, filling from the last particle down turns that end into the cell's
+  // start, with no second array over the cells (a sparse aggregate's box has millions).
   const std::size_t n = x.size();
   std::vector<std::uint32_t> cell_of(n);
-  cell_start_.assign(ncells + 1, 0);
+  cell_start_.assign(ncells + 2, 0);
   for (std::size_t i = 0; i < n; ++i) {
     cell_of[i] = static_cast<std::uint32_t>(
         cell_index(cell_coord(x[i].x, 0), cell_coord(x[i].y, 1), cell_coord(x[i].z, 2)));
     ++cell_start_[cell_of[i] + 1];
   }
-  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+  for (std::size_t c = 1; c < ncells + 2; ++c) cell_start_[c] += cell_start_[c - 1];
   cell_members_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_members_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  for (std::size_t i = n; i-- > 0;) cell_members_[--cell_start_[cell_of[i] + 1]] = static_cast<std::uint32_t>(i);
 
-  // Each particle looks at the distinct cells within one cell of its own (fewer than 27
-  // when an axis has under three cells, so no pair is seen twice from one side).
+  // Each particle looks at the distinct cells within one cell of its own: 27 when every axis
+  // has three cells or more, fewer otherwise (deduplicated, so no pair is seen twice from one
+  // side). The order of the cells does not matter: the pairs are sorted at the end.
+  const bool all_distinct = nc[0] >= 3 && nc[1] >= 3 && nc[2] >= 3;
   pairs_.clear();
   std::vector<std::size_t> neighbor_cells;
   for (std::size_t i = 0; i < n; ++i) {
@@ -56,10 +58,12 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box) {
         for (int dx = -1; dx <= 1; ++dx)
           neighbor_cells.push_back(cell_index((cx + dx + nc[0]) % nc[0], (cy + dy + nc[1]) % nc[1],
                                               (cz + dz + nc[2]) % nc[2]));
-    std::sort(neighbor_cells.begin(), neighbor_cells.end());
-    neighbor_cells.erase(std::unique(neighbor_cells.begin(), neighbor_cells.end()), neighbor_cells.end());
+    if (!all_distinct) {
+      std::sort(neighbor_cells.begin(), neighbor_cells.end());
+      neighbor_cells.erase(std::unique(neighbor_cells.begin(), neighbor_cells.end()), neighbor_cells.end());
+    }
     for (std::size_t c : neighbor_cells) {
-      for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
+      for (std::uint32_t m = cell_start_[c + 1]; m < cell_start_[c + 2]; ++m) {
         const std::uint32_t j = cell_members_[m];
         if (j <= i) continue;
         if (norm2(box.minimum_image(x[i] - x[j]).dr) < range2)
