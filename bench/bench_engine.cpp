@@ -56,18 +56,18 @@ void BM_NeighborBuild(benchmark::State& state) {
 }
 
 void BM_NeighborBuildSparseBcca(benchmark::State& state) {
-  const physics::MaterialInputs ice = physics::ice_preset();
-  const Aggregate a = generate_bcca(static_cast<std::size_t>(state.range(0)), ice.radius_m, 1);
+  SimulationSettings s;
+  s.material = physics::ice_preset();
+  const Aggregate a = generate_bcca(static_cast<std::size_t>(state.range(0)), s.material.radius_m, 1);
   std::vector<Vec3> x = a.x;
-  const Placement placed = place_in_spanning_box(x, ice.radius_m, CompressConfig{}.initial_box_side_rg);
-  const double cutoff = 2.0 * ice.radius_m + physics::derive_pair_constants(ice, ice).delta_c;
-  VerletList list(cutoff, 0.1 * ice.radius_m);  // the engine's default skin
-  for (auto _ : state) list.build(x, placed.box);
+  const Placement placed = place_in_spanning_box(x, s.material.radius_m, CompressConfig{}.initial_box_side_rg);
+  Particles p;
+  for (const Vec3& xi : x) p.add(xi, {}, {}, s.material.radius_m, s.material.density_kg_m3);
+  const Simulation sim(std::move(p), placed.box, s);  // for the engine's cutoff and skin
+  VerletList list(sim.neighbor_list().cutoff(), sim.neighbor_list().skin());
+  for (auto _ : state) list.build(sim.particles().x, sim.box());
   state.SetItemsProcessed(state.iterations() * state.range(0));
   state.counters["pairs"] = static_cast<double>(list.pairs().size());
-  const Vec3& L = placed.box.length();
-  state.counters["cells"] = (L.x / (cutoff + 0.1 * ice.radius_m)) * (L.y / (cutoff + 0.1 * ice.radius_m)) *
-                            (L.z / (cutoff + 0.1 * ice.radius_m));
 }
 
 }  // namespace
