@@ -2,7 +2,7 @@
 // step, on a porous network at phi = 0.1 (2.46 contacts per monomer; made by
 // bench/make_networks.sh from shared/bench/lammps/gen_aggregate.py); and the neighbour build
 // of a BCCA in the spanning box where its compression starts (phi ~ 0.001: millions of
-// mostly empty cells).
+// mostly empty cells), on 1 and 2 threads.
 // Run: build/bench/dustagg_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 // Set DUSTAGG_BENCH_DATA to the folder holding agg4096.xyz and agg16384.xyz (default bench/data).
 #include <benchmark/benchmark.h>
@@ -50,7 +50,7 @@ void BM_ContactPass(benchmark::State& state) {
 void BM_NeighborBuild(benchmark::State& state) {
   Simulation sim = load(static_cast<int>(state.range(0)));
   VerletList list(sim.neighbor_list().cutoff(), sim.neighbor_list().skin());
-  for (auto _ : state) list.build(sim.particles().x, sim.box());
+  for (auto _ : state) list.build(sim.particles().x, sim.box(), static_cast<int>(state.range(1)));
   state.SetItemsProcessed(state.iterations() * state.range(0));
   state.counters["pairs"] = static_cast<double>(list.pairs().size());
 }
@@ -65,7 +65,7 @@ void BM_NeighborBuildSparseBcca(benchmark::State& state) {
   for (const Vec3& xi : x) p.add(xi, {}, {}, s.material.radius_m, s.material.density_kg_m3);
   const Simulation sim(std::move(p), placed.box, s);  // for the engine's cutoff and skin
   VerletList list(sim.neighbor_list().cutoff(), sim.neighbor_list().skin());
-  for (auto _ : state) list.build(sim.particles().x, sim.box());
+  for (auto _ : state) list.build(sim.particles().x, sim.box(), static_cast<int>(state.range(1)));
   state.SetItemsProcessed(state.iterations() * state.range(0));
   state.counters["pairs"] = static_cast<double>(list.pairs().size());
 }
@@ -74,6 +74,7 @@ void BM_NeighborBuildSparseBcca(benchmark::State& state) {
 
 BENCHMARK(BM_Step)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactPass)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NeighborBuild)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NeighborBuildSparseBcca)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
+// The builds' second argument: threads.
+BENCHMARK(BM_NeighborBuild)->ArgsProduct({{4096, 16384}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighborBuildSparseBcca)->ArgsProduct({{4096, 16384}, {1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

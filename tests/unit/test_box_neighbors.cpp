@@ -78,6 +78,47 @@ TEST(Neighbors, CellListEqualsAllPairsInADeformedBox) {
   }
 }
 
+// A clump in a box of many more cells than particles (as a BCCA in its spanning box), built
+// again and again by one list as the box shrinks, grows and changes shape (the grid's cells
+// are reused between builds). The clump sits on a corner, so its pairs cross faces.
+TEST(Neighbors, SparseGridListEqualsAllPairsBuildAfterBuild) {
+  VerletList list(2.1e-7, 0.2e-7);
+  for (const Vec3 L : {Vec3{6e-6, 5e-6, 7e-6}, Vec3{2e-6, 3e-6, 1.5e-6}, Vec3{9e-6, 4e-6, 6e-6}, Vec3{6e-6, 5e-6, 7e-6}}) {
+    PeriodicBox box(L, {0.4, 0.0, -0.2});
+    box.advance(1e-7);
+    auto x = random_points(400, {1.2e-6, 1.2e-6, 1.2e-6}, 4);
+    for (Vec3& p : x) {
+      Vec3 v{};
+      p += 0.5 * box.length();
+      box.wrap(p, v);
+    }
+    list.build(x, box);
+    const auto truth = all_pairs_within(x, box, 2.3e-7);
+    EXPECT_GT(truth.size(), 400u);
+    EXPECT_EQ(list.pairs(), truth) << "box " << L.x << " " << L.y << " " << L.z;
+    std::size_t across = 0;
+    for (const auto& pr : truth) across += box.minimum_image(x[pr.i] - x[pr.j]).shift != std::array<int, 3>{0, 0, 0};
+    EXPECT_GT(across, 20u);
+  }
+}
+
+// The list is the same on any number of threads, in both kinds of grid.
+TEST(Neighbors, ListIsTheSameOnAnyNumberOfThreads) {
+  const PeriodicBox dense_box({3e-6, 1.7e-6, 1.1e-6});
+  const PeriodicBox sparse_box({9e-6, 9e-6, 9e-6});
+  for (const PeriodicBox& box : {dense_box, sparse_box}) {
+    const auto x = random_points(1000, {3e-6, 1.7e-6, 1.1e-6}, 5);
+    VerletList one(2.1e-7, 0.2e-7);
+    one.build(x, box, 1);
+    ASSERT_GT(one.pairs().size(), 500u);
+    for (int threads : {2, 3, 7}) {
+      VerletList many(2.1e-7, 0.2e-7);
+      many.build(x, box, threads);
+      EXPECT_EQ(many.pairs(), one.pairs()) << threads << " threads";
+    }
+  }
+}
+
 // Through a run with moving faces, every pair within the cutoff is always in the list.
 TEST(Neighbors, ListStaysCompleteWhileTheBoxStretches) {
   Simulation sim = fixtures::jostled_cluster(40, 3.0, 1e7, 0.01, 8, 30.0, false);

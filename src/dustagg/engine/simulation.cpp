@@ -131,7 +131,7 @@ void Simulation::set_damping_kn(double k_n) {
 void Simulation::rebuild_neighbors() {
   const std::vector<NeighborPair> old_pairs = neighbors_.pairs();
   const ContactTable old_contacts = std::move(contacts_);
-  neighbors_.build(p_.x, box_);
+  neighbors_.build(p_.x, box_, thread_count());
   const auto& pairs = neighbors_.pairs();
   contacts_.assign(pairs.size());
   // Both lists are sorted by (i, j): carry every contact over in one merge.

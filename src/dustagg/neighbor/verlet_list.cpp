@@ -12,13 +12,14 @@ VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin
     throw std::invalid_argument("neighbour cutoff and skin must be positive");
 }
 
-void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box) {
+void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads) {
   const double range = cutoff_ + skin_;
   const double range2 = range * range;
   const Vec3& L = box.length();
   std::array<int, 3> nc{};
   for (int a = 0; a < 3; ++a) nc[a] = std::max(1, static_cast<int>(std::floor(L[a] / range)));
   const std::size_t ncells = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  const std::size_t n = x.size();
 
   auto cell_coord = [&](double xa, int a) {
     int c = static_cast<int>(std::floor((xa + 0.5 * L[a]) / L[a] * nc[a]));
@@ -27,51 +28,74 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box) {
   auto cell_index = [&](int cx, int cy, int cz) {
     return (static_cast<std::size_t>(cz) * nc[1] + cy) * nc[0] + cx;
   };
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cell_of_[i] = {cell_coord(x[i].x, 0), cell_coord(x[i].y, 1), cell_coord(x[i].z, 2)};
+  auto cell_of = [&](std::size_t i) { return cell_index(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2]); };
 
-  // Counting sort of particles into cells. Cell c's members end up at
-  // cell_members_[cell_start_[c + 1] .. cell_start_[c + 2]): the counts summed into each
-  // cell's end at c + 1, filling from the last particle down turns that end into the cell's
-  // start, with no second array over the cells (a sparse aggregate's box has millions).
-  const std::size_t n = x.size();
-  std::vector<std::uint32_t> cell_of(n);
-  cell_start_.assign(ncells + 2, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_of[i] = static_cast<std::uint32_t>(
-        cell_index(cell_coord(x[i].x, 0), cell_coord(x[i].y, 1), cell_coord(x[i].z, 2)));
-    ++cell_start_[cell_of[i] + 1];
-  }
-  for (std::size_t c = 1; c < ncells + 2; ++c) cell_start_[c] += cell_start_[c - 1];
+  // Particles grouped by cell, each cell's members in increasing order, in O(N): a sparse
+  // aggregate's box has hundreds of cells per monomer, so nothing here runs over all cells.
+  // cells_ is all zeros between builds (only the occupied cells are set, and reset at the
+  // end), so it is cleared only when it grows or when a build did not finish.
+  if (cells_.size() < ncells || !cells_clean_) cells_.assign(std::max(ncells, cells_.size()), CellRange{});
+  cells_clean_ = false;
+  for (std::size_t i = 0; i < n; ++i) ++cells_[cell_of(i)].end;  // the counts
+  // Each cell gets its range where its first member comes, from its count; `end` then fills
+  // it. Ranges are 1-based (begin 0 is an empty cell).
   cell_members_.resize(n);
-  for (std::size_t i = n; i-- > 0;) cell_members_[--cell_start_[cell_of[i] + 1]] = static_cast<std::uint32_t>(i);
-
-  // Each particle looks at the distinct cells within one cell of its own: 27 when every axis
-  // has three cells or more, fewer otherwise (deduplicated, so no pair is seen twice from one
-  // side). The order of the cells does not matter: the pairs are sorted at the end.
-  const bool all_distinct = nc[0] >= 3 && nc[1] >= 3 && nc[2] >= 3;
-  pairs_.clear();
-  std::vector<std::size_t> neighbor_cells;
+  std::uint32_t next = 1;
   for (std::size_t i = 0; i < n; ++i) {
-    const int cx = cell_coord(x[i].x, 0), cy = cell_coord(x[i].y, 1), cz = cell_coord(x[i].z, 2);
-    neighbor_cells.clear();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          neighbor_cells.push_back(cell_index((cx + dx + nc[0]) % nc[0], (cy + dy + nc[1]) % nc[1],
-                                              (cz + dz + nc[2]) % nc[2]));
-    if (!all_distinct) {
-      std::sort(neighbor_cells.begin(), neighbor_cells.end());
-      neighbor_cells.erase(std::unique(neighbor_cells.begin(), neighbor_cells.end()), neighbor_cells.end());
+    CellRange& c = cells_[cell_of(i)];
+    if (c.begin == 0) {
+      c.begin = next;
+      next += c.end;
+      c.end = c.begin;
     }
-    for (std::size_t c : neighbor_cells) {
-      for (std::uint32_t m = cell_start_[c + 1]; m < cell_start_[c + 2]; ++m) {
-        const std::uint32_t j = cell_members_[m];
-        if (j <= i) continue;
-        if (norm2(box.minimum_image(x[i] - x[j]).dr) < range2)
-          pairs_.push_back({static_cast<std::uint32_t>(i), j});
-      }
+    cell_members_[c.end++ - 1] = static_cast<std::uint32_t>(i);
+  }
+
+  // Each particle looks at the distinct cells within one cell of its own: 3 per axis when the
+  // axis has three cells or more, else all of the axis's 1 or 2 (so no pair is seen twice
+  // from one side). The wrap is a comparison, not a modulo.
+  auto axis_cells = [&](int c, int a, std::array<int, 3>& out) {
+    if (nc[a] >= 3) {
+      out = {c == 0 ? nc[a] - 1 : c - 1, c, c + 1 == nc[a] ? 0 : c + 1};
+      return 3;
+    }
+    out = {0, 1, 0};
+    return nc[a];
+  };
+  // The particles in contiguous ranges, one per thread. Each particle's partners are sorted
+  // on their own, so the ranges joined in order are sorted by (i, j): the same list on any
+  // number of threads.
+  threads = std::max(1, threads);
+  thread_pairs_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  for (int t = 0; t < threads; ++t) {
+    std::vector<NeighborPair>& out = thread_pairs_[static_cast<std::size_t>(t)];
+    out.clear();
+    const std::size_t i_first = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    const std::size_t i_last = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+    for (std::size_t i = i_first; i < i_last; ++i) {
+      std::array<int, 3> cx, cy, cz;
+      const int nx = axis_cells(cell_of_[i][0], 0, cx), ny = axis_cells(cell_of_[i][1], 1, cy), nz = axis_cells(cell_of_[i][2], 2, cz);
+      const std::size_t first = out.size();
+      for (int a = 0; a < nz; ++a)
+        for (int b = 0; b < ny; ++b)
+          for (int c = 0; c < nx; ++c) {
+            const CellRange cell = cells_[cell_index(cx[c], cy[b], cz[a])];
+            for (std::uint32_t m = cell.begin; m < cell.end; ++m) {
+              const std::uint32_t j = cell_members_[m - 1];
+              if (j <= i) continue;
+              if (norm2(box.minimum_image(x[i] - x[j]).dr) < range2) out.push_back({static_cast<std::uint32_t>(i), j});
+            }
+          }
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());  // a handful: an insertion sort
     }
   }
-  std::sort(pairs_.begin(), pairs_.end());
+  for (std::size_t i = 0; i < n; ++i) cells_[cell_of(i)] = CellRange{};
+  cells_clean_ = true;
+  pairs_.clear();
+  for (const auto& part : thread_pairs_) pairs_.insert(pairs_.end(), part.begin(), part.end());
   x_at_build_ = x;
   length_at_build_ = L;
   ++builds_;

@@ -1,11 +1,13 @@
-// Verlet neighbour list with a skin, built through a cell grid: O(N) per build, valid in a
-// box whose faces move. A pair (i < j) is listed when its minimum-image distance is below
+// Verlet neighbour list with a skin, built through a cell grid: O(N) per build, also in a
+// box of many more cells than particles (only the occupied cells are touched; the grid's
+// array, 8 bytes a cell, is kept at the largest size seen), valid in a box whose faces move. A pair (i < j) is listed when its minimum-image distance is below
 // cutoff + skin at build time; the list stays valid while
 //     2 max_i |displacement_i| + |L - L_build| < skin,
 // since no pair distance can then have shrunk by more than the skin (a box change moves an
 // image by at most |Delta L|).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -26,8 +28,9 @@ class VerletList {
   VerletList() = default;
   VerletList(double cutoff_m, double skin_m);
 
-  // Rebuilds the list; pairs come sorted by (i, j), whatever the cell layout.
-  void build(const std::vector<Vec3>& x, const PeriodicBox& box);
+  // Rebuilds the list; pairs come sorted by (i, j), whatever the cell layout, and the same
+  // on any number of threads (OpenMP; the particles split into one range per thread).
+  void build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads = 1);
   // The validity test above, in two parts, so that the integrator takes the largest squared
   // displacement since the build (minimum image) inside its own loop over the monomers.
   bool valid_for(std::size_t n_particles) const { return n_particles == x_at_build_.size(); }
@@ -46,7 +49,14 @@ class VerletList {
   Vec3 length_at_build_;
   std::uint64_t builds_ = 0;
   // Scratch for the cell grid, kept to avoid reallocation.
-  std::vector<std::uint32_t> cell_start_, cell_members_;
+  struct CellRange {
+    std::uint32_t begin = 0, end = 0;  // its members: cell_members_[begin - 1 .. end - 1)
+  };
+  std::vector<CellRange> cells_;            // by cell index; all zeros between builds
+  bool cells_clean_ = true;
+  std::vector<std::uint32_t> cell_members_;  // particles grouped by cell
+  std::vector<std::array<int, 3>> cell_of_;  // each particle's cell coordinates
+  std::vector<std::vector<NeighborPair>> thread_pairs_;  // each thread's range of the list
 };
 
 // Plain O(N^2) reference: every pair i < j closer than `range` in minimum image, sorted.
