@@ -78,9 +78,10 @@ TEST(Neighbors, CellListEqualsAllPairsInADeformedBox) {
   }
 }
 
-// A clump in a box of many more cells than particles (as a BCCA in its spanning box), built
-// again and again by one list as the box shrinks, grows and changes shape (the grid's cells
-// are reused between builds). The clump sits on a corner, so its pairs cross faces.
+// A clump in a box of many more cells than particles (as a BCCA in its spanning box: here
+// 41 per particle, so the grid coarsens to 32 or fewer), built again and again by one list as
+// the box shrinks, grows and changes shape (the grid's cells are reused between builds). The
+// clump sits on a corner, so its pairs cross faces.
 TEST(Neighbors, SparseGridListEqualsAllPairsBuildAfterBuild) {
   VerletList list(2.1e-7, 0.2e-7);
   for (const Vec3 L : {Vec3{6e-6, 5e-6, 7e-6}, Vec3{2e-6, 3e-6, 1.5e-6}, Vec3{9e-6, 4e-6, 6e-6}, Vec3{6e-6, 5e-6, 7e-6}}) {

@@ -12,14 +12,27 @@ VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin
     throw std::invalid_argument("neighbour cutoff and skin must be positive");
 }
 
+namespace {
+constexpr std::size_t kMaxCellsPerParticle = 32;
+}  // namespace
+
 void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads) {
   const double range = cutoff_ + skin_;
   const double range2 = range * range;
   const Vec3& L = box.length();
+  const std::size_t n = x.size();
+  // Cells of side `range` or more. In a sparse box (an aggregate in its spanning box has
+  // hundreds of such cells per monomer) the cells grow until there are at most
+  // kMaxCellsPerParticle per monomer: the grid's memory stays O(N), for a few more candidates.
   std::array<int, 3> nc{};
   for (int a = 0; a < 3; ++a) nc[a] = std::max(1, static_cast<int>(std::floor(L[a] / range)));
+  auto count_cells = [&] { return static_cast<double>(nc[0]) * nc[1] * nc[2]; };
+  const double max_cells = static_cast<double>(kMaxCellsPerParticle) * static_cast<double>(std::max<std::size_t>(n, 1));
+  if (count_cells() > max_cells) {
+    const double shrink = std::cbrt(count_cells() / max_cells);
+    for (int a = 0; a < 3; ++a) nc[a] = std::max(1, static_cast<int>(std::floor(nc[a] / shrink)));
+  }
   const std::size_t ncells = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
-  const std::size_t n = x.size();
 
   auto cell_coord = [&](double xa, int a) {
     int c = static_cast<int>(std::floor((xa + 0.5 * L[a]) / L[a] * nc[a]));

@@ -1,6 +1,7 @@
-// Verlet neighbour list with a skin, built through a cell grid: O(N) per build, also in a
-// box of many more cells than particles (only the occupied cells are touched; the grid's
-// array, 8 bytes a cell, is kept at the largest size seen), valid in a box whose faces move. A pair (i < j) is listed when its minimum-image distance is below
+// Verlet neighbour list with a skin, built through a cell grid: O(N) per build and O(N)
+// memory, also in a sparse box (only the occupied cells are touched, and cells grow beyond
+// cutoff + skin where there would be more than 32 per particle), valid in a box whose faces
+// move. A pair (i < j) is listed when its minimum-image distance is below
 // cutoff + skin at build time; the list stays valid while
 //     2 max_i |displacement_i| + |L - L_build| < skin,
 // since no pair distance can then have shrunk by more than the skin (a box change moves an
