@@ -46,7 +46,7 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
   auto cell_of = [&](std::size_t i) { return cell_index(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2]); };
 
   // Particles grouped by cell, each cell's members in increasing order, in O(N): a sparse
-  // aggregate's box has hundreds of cells per monomer, so nothing here runs over all cells.
+  // box has up to kMaxCellsPerParticle cells per monomer, so nothing here runs over all cells.
   // cells_ is all zeros between builds (only the occupied cells are set, and reset at the
   // end), so it is cleared only when it grows or when a build did not finish.
   if (cells_.size() < ncells || !cells_clean_) cells_.assign(std::max(ncells, cells_.size()), CellRange{});
