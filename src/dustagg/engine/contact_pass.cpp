@@ -174,7 +174,7 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
   if (m > 0) physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
 }
 
-void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
+void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed) {
   const auto& pairs = neighbors_.pairs();
   const int threads = thread_count();
   if (owners_for_threads_ != threads) assign_owners(threads);
@@ -186,8 +186,8 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
   // Phase 1, one range of blocks per thread: each pair adds its forces straight into the
   // particles that only this thread touches (the same additions in the same pair order as on
   // one thread) and into its slot where a shared particle needs it; each block sums its pairs'
-  // energies, losses and virial in pair order. Then the thread's own particles get their
-  // closing half kick. On one thread nothing is shared: a plain scatter.
+  // energies, losses and virial in pair order. As each block ends, its unshared particles get
+  // their closing half kick. On one thread nothing is shared: a plain scatter.
   const std::size_t nblocks = block_begin_.size() - 1;
   block_sums_.resize(nblocks);
 #pragma omp parallel num_threads(threads)
@@ -196,10 +196,11 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
     const std::size_t b_last = owned_blocks_[static_cast<std::size_t>(t) + 1];
     const std::size_t i_first = std::min(b_first * kParticleBlock, p_.size());
     const std::size_t i_last = std::min(b_last * kParticleBlock, p_.size());
-    for (std::size_t i = i_first; i < i_last; ++i) {
-      p_.force[i] = Vec3{};
-      p_.torque[i] = Vec3{};
-    }
+    if (!forces_zeroed)
+      for (std::size_t i = i_first; i < i_last; ++i) {
+        p_.force[i] = Vec3{};
+        p_.torque[i] = Vec3{};
+      }
     physics::BondedBatch& batch = batches_[2 * static_cast<std::size_t>(t)];
     physics::BondedBatch& slips = batches_[2 * static_cast<std::size_t>(t) + 1];
     if (use_batch)  // one species: every lane has the same radii
@@ -289,13 +290,16 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt) {
         }
       }
       block_sums_[b] = sums;
+      // The block's own monomers now have all their pairs (the list pairs i < j, so every
+      // pair of a monomer lies in its block or an earlier one of this thread, unless it is
+      // shared): their closing half kick, while their data are still in the cache.
+      if (kick_dt != 0.0)
+        for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
+          if (any_shared && shared_[i]) continue;
+          p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
+          p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
+        }
     }
-    if (kick_dt != 0.0)
-      for (std::size_t i = i_first; i < i_last; ++i) {
-        if (any_shared && shared_[i]) continue;
-        p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
-        p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
-      }
   }
 
   // Phase 2 (only where particles are shared): each shared particle sums the slots of its

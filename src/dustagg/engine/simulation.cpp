@@ -209,8 +209,8 @@ namespace {
   Vec3* __restrict x = p.x.data();
   Vec3* __restrict v = p.v.data();
   Vec3* __restrict omega = p.omega.data();
-  const Vec3* __restrict force = p.force.data();
-  const Vec3* __restrict torque = p.torque.data();
+  Vec3* __restrict force = p.force.data();
+  Vec3* __restrict torque = p.torque.data();
   const double* __restrict radius = p.radius.data();
   const Vec3 half_length = {0.5 * length.x, 0.5 * length.y, 0.5 * length.z};
   int bad = 0;
@@ -218,6 +218,10 @@ namespace {
   for (std::int64_t i = i_first; i < i_last; ++i) {
     v[i] += force[i] * (half_dt * inv_mass[i]);
     omega[i] += torque[i] * (half_dt * inv_inertia[i]);
+    // The kick was the last use of the force: zero it for the contact pass to add into
+    // (here, while it is in the cache, rather than in a pass of its own).
+    force[i] = Vec3{};
+    torque[i] = Vec3{};
     const Vec3 dx = v[i] * dt;
     bad |= static_cast<int>(!(norm2(dx) <= limit2 * radius[i] * radius[i])) | static_cast<int>(!std::isfinite(norm2(omega[i])));
     x[i] += dx;
@@ -290,7 +294,7 @@ void Simulation::step() {
     }
   if (!list_sized || neighbors_.exceeds_skin(max_disp2, box_)) rebuild_neighbors();
   const double power_before = boundary_power_;
-  compute_forces(dt_, false, half);  // includes the second half kick
+  compute_forces(dt_, false, half, true);  // includes the second half kick
   boundary_work_ += 0.5 * (power_before + boundary_power_) * dt_ + remap_work;
   ++step_;
   time_ += dt_;

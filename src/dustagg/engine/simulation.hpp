@@ -126,7 +126,8 @@ class Simulation {
   void update_per_particle_constants();
   // Forces, torques, energies and the virial at the current positions; with kick_dt != 0,
   // then v += F kick_dt / m and omega += T kick_dt / I (the integrator's closing half kick).
-  void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0);
+  // forces_zeroed: every force and torque is zero already (the drift zeroes them).
+  void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0, bool forces_zeroed = false);
 
   Particles p_;
   PeriodicBox box_;
