@@ -102,7 +102,7 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
               if (norm2(box.minimum_image(x[i] - x[j]).dr) < range2) out.push_back({static_cast<std::uint32_t>(i), j});
             }
           }
-      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());  // a handful: an insertion sort
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());  // a handful (std::sort takes so few by insertion)
     }
   }
   for (std::size_t i = 0; i < n; ++i) cells_[cell_of(i)] = CellRange{};
