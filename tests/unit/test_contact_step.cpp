@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <omp.h>
 
 #include "dustagg/box/periodic_box.hpp"
 #include "dustagg/core/random.hpp"
@@ -399,6 +401,31 @@ TEST(ContactStep, EngineWithAndWithoutTheBatchGivesTheSameBits) {
   EXPECT_TRUE(same_bits(a.total(), b.total()));
   EXPECT_GT(a.sliding, 0.0);
   EXPECT_GT(a.rolling, 0.0);
+}
+
+// The prefetch of second monomers (on by default only from N = 16384) is a hint to the
+// caches: always on, over 1 and 2 threads (where each thread stops at its own last pair), it
+// writes the bits it writes never on.
+TEST(ContactStep, PrefetchingSecondMonomersChangesNoBit) {
+  const int before = omp_get_max_threads();
+  auto make = [](std::size_t from) {
+    return stretching_cluster(700, 21, 80.0, [&](SimulationSettings& s) {
+      s.prefetch_second_monomers_from = from;
+      s.min_particles_per_thread = 1;
+    });
+  };
+  omp_set_num_threads(1);
+  Simulation never = make(std::numeric_limits<std::size_t>::max());
+  never.run(300);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation always = make(0);
+    always.run(300);
+    fixtures::expect_identical(never.capture(), always.capture());
+    EXPECT_TRUE(same_bits(never.elastic_energy(), always.elastic_energy())) << threads;
+    for (int c = 0; c < 6; ++c) EXPECT_TRUE(same_bits(never.pair_virial()[c], always.pair_virial()[c])) << threads << c;
+  }
+  omp_set_num_threads(before);
 }
 
 // The trajectory pinned: 600 steps of the jostled cluster in a stretching box (contacts form,

@@ -207,6 +207,13 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
       for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
         batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
     int slip_lane_of[physics::BondedBatch::kCapacity];
+    // The second monomer of a pair lies anywhere ahead along the Morton curve, and its data
+    // (read by the gather, then written by the scatter) are mostly out of L2 by then for
+    // N >~ 10^4: each pair fetches them into L2 for the pair one chunk ahead, so that the
+    // fetches are spread over the loop. (Written out in the loop, not in a lambda: GCC finds
+    // such a lambda free of side effects and drops the call.)
+    const std::size_t k_thread_end = block_begin_[b_last];
+    const bool prefetch = p_.size() >= settings_.prefetch_second_monomers_from;
     for (std::size_t b = b_first; b < b_last; ++b) {
       BlockSums sums{};
       const std::size_t k_end = block_begin_[b + 1];
@@ -216,6 +223,11 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
         const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
         if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
         for (std::size_t k = k_chunk; k < k_chunk_end; ++k) {
+          if (prefetch && k + kPrefetchAhead < k_thread_end) {
+            const std::uint32_t j_ahead = pairs[k + kPrefetchAhead].j;
+            for (const Vec3* a : {&p_.x[j_ahead], &p_.v[j_ahead], &p_.omega[j_ahead]}) __builtin_prefetch(a, 0, 2);
+            for (const Vec3* a : {&p_.force[j_ahead], &p_.torque[j_ahead]}) __builtin_prefetch(a, 1, 2);
+          }
           const std::uint32_t i = pairs[k].i, j = pairs[k].j;
           const bool shared_i = any_shared && shared_[i], shared_j = any_shared && shared_[j];
           const bool slot = shared_i || shared_j;

@@ -46,6 +46,12 @@ struct SimulationSettings {
   // Step the bonded contacts that take the common path in SIMD batches
   // (physics/contact_step_batch.hpp; same bits as without). Off: one contact at a time. For tests.
   bool batch_contact_pass = true;
+  // From this many monomers on, the contact pass prefetches the data of each pair's second
+  // monomer (which lies anywhere ahead along the Morton curve) into L2, one batch chunk
+  // ahead. Never changes a result. Below it the data mostly fit in the caches and the
+  // prefetches cost more than they save (bench/interleaved_ab.cpp, docs/performance.md:
+  // 0.97x at N = 4096, 1.02x at 16384, 1.13x at 65536). 0: always; SIZE_MAX: never.
+  std::size_t prefetch_second_monomers_from = 16384;
   // Threads: at most OMP's count, and only as many as give each at least this many monomers.
   // A small system stepped by several threads spends its time in barriers (and on a shared
   // machine a descheduled thread stalls all others), so below 2 x this it runs on one.
@@ -70,6 +76,13 @@ class Simulation {
 
   // Changes the normal damping k_n from the next step on (e.g. to relax an aggregate).
   void set_damping_kn(double k_n);
+
+  // Switches the options that never change a result (the SIMD batch, the prefetch), so that
+  // they can be timed against each other on one state (bench/interleaved_ab.cpp).
+  void set_result_neutral_options(bool batch_contact_pass, std::size_t prefetch_second_monomers_from) {
+    settings_.batch_contact_pass = batch_contact_pass;
+    settings_.prefetch_second_monomers_from = prefetch_second_monomers_from;
+  }
 
   // Sets dL/dt per axis [m/s]; each face then moves at half of it.
   void set_length_rate(const Vec3& rate) { box_.set_length_rate(rate); }
@@ -165,6 +178,8 @@ class Simulation {
   // extra (far) pairs either, which add nothing, so a restart that rebuilds the list
   // reproduces the sums bit for bit.
   static constexpr std::size_t kParticleBlock = 256;
+  // How many pairs ahead the contact pass prefetches the second monomer's data: one batch chunk.
+  static constexpr std::size_t kPrefetchAhead = 64;
   std::vector<std::uint32_t> block_begin_;  // first pair of each block, plus the end
   struct BlockSums {
     EnergyLedger lost;
