@@ -1,0 +1,158 @@
+// An A/B timing of two engine variants that this VM's noise does not swamp. Alternating whole
+// runs of two binaries scatters by 20-30% per pair (docs/performance.md): the VM's speed
+// drifts over seconds to minutes, and two binaries also differ in code and data alignment.
+// Here the benchmark network steps in short turns (a few ms each) that alternate between the
+// two variants, so a drift of the machine's speed hits both alike; two copies of the
+// simulation swap variants between pairs of turns, which cancels what their different
+// memory addresses do to the speed.
+//
+//   build/bench/dustagg_ab N VARIANT [TURNS=400] [STEPS_PER_TURN=20]
+//
+// VARIANT (A against B): "none" (the same settings twice: the method's own bias), "threads"
+// (1 thread against 2), "batch" (batch_contact_pass off against on), "prefetch" (the second
+// monomers' prefetch never against always; the other variants use the default). None of
+// these changes a result (the program checks that both copies end on the same bits). Prints
+// both speeds, the speed ratio B/A (the geometric mean of the two copies' medians of the
+// per-pair ratios) with the quartiles, and the ratio of the total times. The network
+// (bench/data/aggN.xyz from bench/make_networks.sh, or DUSTAGG_BENCH_DATA) in Morton order,
+// stretched along x, its stress evaluated every step as the stretch does.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <omp.h>
+#include <string>
+#include <vector>
+
+#include "dustagg/engine/simulation.hpp"
+#include "dustagg/io/extxyz.hpp"
+#include "dustagg/neighbor/spatial_order.hpp"
+
+using namespace dustagg;
+
+namespace {
+
+struct Variant {
+  int threads = 1;
+  bool batch = true;
+  std::size_t prefetch_from = SimulationSettings{}.prefetch_second_monomers_from;  // the default
+};
+
+Simulation load(int n, const SimulationSettings& s) {
+  const char* dir = std::getenv("DUSTAGG_BENCH_DATA");
+  const std::string path = std::string(dir ? dir : "bench/data") + "/agg" + std::to_string(n) + ".xyz";
+  ParticleFile f;
+  try {
+    f = read_extxyz(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dustagg_ab: cannot read the network %s (bash bench/make_networks.sh makes N = 4096 and "
+                 "16384; DUSTAGG_BENCH_DATA names another folder): %s\n", path.c_str(), e.what());
+    std::exit(2);
+  }
+  Particles p;
+  for (std::uint32_t i : morton_order(f.position))
+    p.add(f.position[i], {}, {}, f.radius.empty() ? s.material.radius_m : f.radius[i], s.material.density_kg_m3);
+  Simulation sim(std::move(p), PeriodicBox(f.box_length), s);
+  sim.set_length_rate({0.1, 0.0, 0.0});  // faces at 0.05 m/s, as bench/compare_lammps.sh stretches
+  return sim;
+}
+
+double seconds_for(Simulation& sim, int steps, const Variant& v) {
+  omp_set_num_threads(v.threads);
+  sim.set_result_neutral_options(v.batch, v.prefetch_from);
+  const auto t0 = std::chrono::steady_clock::now();
+  double sink = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    sink += sim.stress()[0];  // the stretch records P_x every step
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sink == sink ? seconds : -seconds;  // (keeps the stress from being optimised away)
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    return 2;
+  }
+  const int n = std::atoi(argv[1]);
+  const std::string variant = argv[2];
+  const int turns = argc > 3 ? std::atoi(argv[3]) : 400;
+  const int steps = argc > 4 ? std::atoi(argv[4]) : 20;
+  if (n <= 0 || turns <= 0 || steps <= 0) {
+    std::fprintf(stderr, "dustagg_ab: N, TURNS and STEPS_PER_TURN must be positive integers\n");
+    return 2;
+  }
+  Variant a, b;
+  if (variant == "threads") {
+    b.threads = 2;
+  } else if (variant == "batch") {
+    a.batch = false;
+  } else if (variant == "prefetch") {
+    a.prefetch_from = std::numeric_limits<std::size_t>::max();
+    b.prefetch_from = 0;
+  } else if (variant != "none") {
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, batch, prefetch)\n", variant.c_str());
+    return 2;
+  }
+  SimulationSettings s;
+  s.material = physics::ice_preset();
+  s.dt_over_tc = 1.9e-11 / physics::derive_pair_constants(s.material, s.material).t_c;  // LAMMPS's 1.9e-11 s
+  s.min_particles_per_thread = 1;  // two threads at any N
+  // Two copies of the simulation step the same trajectory, so a turn of each covers the same
+  // steps (with the same neighbour rebuilds). They swap variants from one pair of turns to the
+  // next: the two copies' arrays lie at different addresses, which by itself moves the speed
+  // by a few per cent, and the swap cancels that.
+  Simulation sims[2] = {load(n, s), load(n, s)};
+  for (Simulation& sim : sims) seconds_for(sim, 200, a);  // past the first snap-in transient
+
+  std::vector<double> ratio[2];  // speed B / speed A per pair of turns, by which copy ran A
+  double total_a = 0.0, total_b = 0.0;
+  for (int t = 0; t < turns; ++t) {
+    const int copy_a = t % 2;  // the copy that runs A in this pair
+    // Which variant goes first alternates too, so that neither always follows the other.
+    const bool a_first = (t / 2) % 2 == 0;
+    double ta, tb;
+    if (a_first) {
+      ta = seconds_for(sims[copy_a], steps, a);
+      tb = seconds_for(sims[1 - copy_a], steps, b);
+    } else {
+      tb = seconds_for(sims[1 - copy_a], steps, b);
+      ta = seconds_for(sims[copy_a], steps, a);
+    }
+    total_a += ta;
+    total_b += tb;
+    ratio[copy_a].push_back(ta / tb);
+  }
+  const double ps = static_cast<double>(n) * steps * turns;
+  const double m0 = quantile(ratio[0], 0.5), m1 = quantile(ratio[1], 0.5);
+  std::vector<double> all = ratio[0];
+  all.insert(all.end(), ratio[1].begin(), ratio[1].end());
+  std::printf("N = %d, variant %s, %d turn pairs of %d steps\n", n, variant.c_str(), turns, steps);
+  std::printf("A: %.3e particle-steps/s, B: %.3e\n", ps / total_a, ps / total_b);
+  std::printf("speed B / A: %.3f (geometric mean of the two copies' medians, %.3f and %.3f; quartiles of all "
+              "pairs %.3f-%.3f), total times %.3f\n",
+              std::sqrt(m0 * m1), m0, m1, quantile(all, 0.25), quantile(all, 0.75), total_a / total_b);
+  const Particles& p0 = sims[0].particles();
+  const Particles& p1 = sims[1].particles();
+  if (std::memcmp(p0.x.data(), p1.x.data(), p0.x.size() * sizeof(Vec3)) != 0 ||
+      std::memcmp(p0.v.data(), p1.v.data(), p0.v.size() * sizeof(Vec3)) != 0) {
+    std::printf("the two copies' trajectories differ: a variant changed a result\n");
+    return 1;
+  }
+  return 0;
+}
