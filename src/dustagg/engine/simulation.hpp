@@ -50,7 +50,8 @@ struct SimulationSettings {
   // monomer (which lies anywhere ahead along the Morton curve) into L2, one batch chunk
   // ahead. Never changes a result. Below it the data mostly fit in the caches and the
   // prefetches cost more than they save (bench/interleaved_ab.cpp, docs/performance.md:
-  // 0.97x at N = 4096, 1.02x at 16384, 1.13x at 65536). 0: always; SIZE_MAX: never.
+  // 0.97x at N = 4096, 1.01x at 16384, 1.07x at 32768, 1.11-1.13x at 65536). 0: always;
+  // SIZE_MAX: never.
   std::size_t prefetch_second_monomers_from = 16384;
   // Threads: at most OMP's count, and only as many as give each at least this many monomers.
   // A small system stepped by several threads spends its time in barriers (and on a shared
