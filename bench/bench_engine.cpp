@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "benchmark_network.hpp"
 #include "dustagg/engine/simulation.hpp"
 #include "dustagg/generate/aggregate.hpp"
 #include "dustagg/io/extxyz.hpp"
@@ -20,16 +21,9 @@ using namespace dustagg;
 namespace {
 
 Simulation load(int n) {
-  const char* dir = std::getenv("DUSTAGG_BENCH_DATA");
-  const std::string path = std::string(dir ? dir : "bench/data") + "/agg" + std::to_string(n) + ".xyz";
-  const ParticleFile f = read_extxyz(path);
-  SimulationSettings s;
-  s.material = physics::ice_preset();
-  s.dt_over_tc = 1.9e-11 / physics::derive_pair_constants(s.material, s.material).t_c;  // LAMMPS's 1.9e-11 s
-  Particles p;
-  for (std::size_t i = 0; i < f.position.size(); ++i)
-    p.add(f.position[i], {}, {}, f.radius.empty() ? s.material.radius_m : f.radius[i], s.material.density_kg_m3);
-  Simulation sim(std::move(p), PeriodicBox(f.box_length), s);
+  const ParticleFile f = read_extxyz(bench::network_path(n));
+  const SimulationSettings s = bench::network_settings();
+  Simulation sim(bench::network_particles(f, s, false), PeriodicBox(f.box_length), s);
   sim.run(2000);  // past the first snap-in transient
   return sim;
 }

@@ -28,9 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "dustagg/engine/simulation.hpp"
-#include "dustagg/io/extxyz.hpp"
-#include "dustagg/neighbor/spatial_order.hpp"
+#include "benchmark_network.hpp"
 
 using namespace dustagg;
 
@@ -43,8 +41,7 @@ struct Variant {
 };
 
 Simulation load(int n, const SimulationSettings& s) {
-  const char* dir = std::getenv("DUSTAGG_BENCH_DATA");
-  const std::string path = std::string(dir ? dir : "bench/data") + "/agg" + std::to_string(n) + ".xyz";
+  const std::string path = bench::network_path(n);
   ParticleFile f;
   try {
     f = read_extxyz(path);
@@ -53,10 +50,7 @@ Simulation load(int n, const SimulationSettings& s) {
                  "16384; DUSTAGG_BENCH_DATA names another folder): %s\n", path.c_str(), e.what());
     std::exit(2);
   }
-  Particles p;
-  for (std::uint32_t i : morton_order(f.position))
-    p.add(f.position[i], {}, {}, f.radius.empty() ? s.material.radius_m : f.radius[i], s.material.density_kg_m3);
-  Simulation sim(std::move(p), PeriodicBox(f.box_length), s);
+  Simulation sim(bench::network_particles(f, s, true), PeriodicBox(f.box_length), s);
   sim.set_length_rate({0.1, 0.0, 0.0});  // faces at 0.05 m/s, as bench/compare_lammps.sh stretches
   return sim;
 }
@@ -109,9 +103,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, batch, prefetch)\n", variant.c_str());
     return 2;
   }
-  SimulationSettings s;
-  s.material = physics::ice_preset();
-  s.dt_over_tc = 1.9e-11 / physics::derive_pair_constants(s.material, s.material).t_c;  // LAMMPS's 1.9e-11 s
+  SimulationSettings s = bench::network_settings();
   s.min_particles_per_thread = 1;  // two threads at any N
   // Two copies of the simulation step the same trajectory, so a turn of each covers the same
   // steps (with the same neighbour rebuilds). They swap variants from one pair of turns to the

@@ -180,7 +180,7 @@ class Simulation {
   // reproduces the sums bit for bit.
   static constexpr std::size_t kParticleBlock = 256;
   // How many pairs ahead the contact pass prefetches the second monomer's data: one batch chunk.
-  static constexpr std::size_t kPrefetchAhead = 64;
+  static constexpr std::size_t kPrefetchAhead = physics::BondedBatch::kCapacity;
   std::vector<std::uint32_t> block_begin_;  // first pair of each block, plus the end
   struct BlockSums {
     EnergyLedger lost;
