@@ -1,5 +1,5 @@
-// Google Benchmark cases for the engine: the contact pass, the neighbour build and a full
-// step, on a porous network at phi = 0.1 (2.46 contacts per monomer; made by
+// Google Benchmark cases for the engine: the contact pass, the neighbour build, the stress
+// and a full step, on a porous network at phi = 0.1 (2.46 contacts per monomer; made by
 // bench/make_networks.sh from shared/bench/lammps/gen_aggregate.py); and the neighbour build
 // of a BCCA in the spanning box where its compression starts (phi ~ 0.001: millions of
 // mostly empty cells), on 1 and 2 threads.
@@ -41,6 +41,14 @@ void BM_ContactPass(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// The stress tensor (kinetic part summed over the monomers, plus the virial the pass summed),
+// which the stretch and the compression evaluate every step.
+void BM_Stress(benchmark::State& state) {
+  Simulation sim = load(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(sim.stress());
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
 void BM_NeighborBuild(benchmark::State& state) {
   Simulation sim = load(static_cast<int>(state.range(0)));
   VerletList list(sim.neighbor_list().cutoff(), sim.neighbor_list().skin());
@@ -68,6 +76,7 @@ void BM_NeighborBuildSparseBcca(benchmark::State& state) {
 
 BENCHMARK(BM_Step)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactPass)->Arg(4096)->Arg(16384)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Stress)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
 // The builds' second argument: threads.
 BENCHMARK(BM_NeighborBuild)->ArgsProduct({{4096, 16384}, {1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighborBuildSparseBcca)->ArgsProduct({{4096, 16384}, {1, 2}})->Unit(benchmark::kMillisecond);

@@ -312,18 +312,54 @@ double Simulation::rotational_kinetic_energy() const {
   return e;
 }
 
-Sym3 Simulation::stress() const {
-  Sym3 kin{};
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const Vec3& v = p_.v[i];
-    const double m = p_.mass[i];
-    kin[0] += m * v.x * v.x;
-    kin[1] += m * v.y * v.y;
-    kin[2] += m * v.z * v.z;
-    kin[3] += m * v.x * v.y;
-    kin[4] += m * v.x * v.z;
-    kin[5] += m * v.y * v.z;
+namespace {
+
+// sum_i m_i v_i v_i (xx, yy, zz, xy, xz, yz) in kLanes interleaved partial sums (lane l takes
+// the monomers i = l mod kLanes in order, the last N mod kLanes go to lane 0), added pairwise
+// at the end: a fixed order, so the same bits on any thread count, in one SIMD register per
+// component. A single running sum would make each of the N additions wait for the one before.
+Sym3 kinetic_tensor(const Particles& p) {
+  constexpr std::size_t kLanes = 8;
+  using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+  Lanes xx{}, yy{}, zz{}, xy{}, xz{}, yz{};
+  const std::size_t n = p.size();
+  const Vec3* __restrict v = p.v.data();
+  const double* __restrict mass = p.mass.data();
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    Lanes vx, vy, vz, m;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      vx[l] = v[i + l].x;
+      vy[l] = v[i + l].y;
+      vz[l] = v[i + l].z;
+      m[l] = mass[i + l];
+    }
+    const Lanes mvx = m * vx, mvy = m * vy, mvz = m * vz;
+    xx += mvx * vx;
+    yy += mvy * vy;
+    zz += mvz * vz;
+    xy += mvx * vy;
+    xz += mvx * vz;
+    yz += mvy * vz;
   }
+  for (; i < n; ++i) {
+    const Vec3 u = v[i];
+    const double m = mass[i];
+    xx[0] += (m * u.x) * u.x;
+    yy[0] += (m * u.y) * u.y;
+    zz[0] += (m * u.z) * u.z;
+    xy[0] += (m * u.x) * u.y;
+    xz[0] += (m * u.x) * u.z;
+    yz[0] += (m * u.y) * u.z;
+  }
+  auto total = [](const Lanes& a) { return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])); };
+  return {total(xx), total(yy), total(zz), total(xy), total(xz), total(yz)};
+}
+
+}  // namespace
+
+Sym3 Simulation::stress() const {
+  const Sym3 kin = kinetic_tensor(p_);
   Sym3 s{};
   const double V = box_.volume();
   for (int c = 0; c < 6; ++c) s[c] = -(kin[c] + virial_[c]) / V;
