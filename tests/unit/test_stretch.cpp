@@ -101,3 +101,36 @@ TEST(Stretch, WindowMeansAndTheMaximum) {
   EXPECT_DOUBLE_EQ(t.phi_at_max, 0.07);
   EXPECT_EQ(t.window_at_max, 3u);
 }
+
+// The stress's kinetic part is summed in eight interleaved lanes (the last N mod 8 monomers in
+// the first): it is still sum m v_a v_b, here against a long-double sum, for N = 30 and 700
+// (both with a remainder) in jostled clusters.
+TEST(Stretch, StressKineticPartIsTheSumOfMassTimesVelocities) {
+  struct Case { std::size_t n; std::uint64_t seed; double box_r0; };
+  for (const Case& k : {Case{30, 12, 30.0}, Case{700, 21, 80.0}}) {
+    Simulation sim = fixtures::jostled_cluster(k.n, 2.0, 8e6, 0.01, k.seed, k.box_r0, false);
+    sim.run(50);
+    const Particles& p = sim.particles();
+    long double kin[6] = {}, scale[6] = {};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& v = p.v[i];
+      const long double m = p.mass[i];
+      const long double terms[6] = {m * v.x * v.x, m * v.y * v.y, m * v.z * v.z, m * v.x * v.y, m * v.x * v.z, m * v.y * v.z};
+      for (int c = 0; c < 6; ++c) {
+        kin[c] += terms[c];
+        scale[c] += std::abs(terms[c]);
+      }
+    }
+    const double V = sim.box().volume();
+    const Sym3 s = sim.stress();
+    for (int c = 0; c < 6; ++c) {
+      // The kinetic part back out of the stress: -s V - virial (to a few ulps of both).
+      const long double from_stress = -static_cast<long double>(s[c]) * V - sim.pair_virial()[c];
+      const long double tolerance = 1e-14L * scale[c] + 1e-15L * std::abs(sim.pair_virial()[c]);
+      EXPECT_NEAR(static_cast<double>(from_stress), static_cast<double>(kin[c]), static_cast<double>(tolerance)) << k.n << " " << c;
+      if (c < 3) {
+        EXPECT_GT(scale[c], 1e6L * tolerance) << k.n << " " << c;  // the check can see a lost term
+      }
+    }
+  }
+}
