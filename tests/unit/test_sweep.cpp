@@ -183,6 +183,36 @@ TEST(Sweep, KilledSweepResumesWithoutRedoingWork) {
   EXPECT_TRUE(fs::exists(d / "out/table.csv"));
 }
 
+// A sweep's program file replaced while it runs (a rebuild, an upgrade): the runs it starts
+// afterwards still start, from the sweep's own program, and the sweep completes.
+TEST(Sweep, RunsStillStartWhenTheProgramFileIsReplacedMidSweep) {
+  const fs::path d = sweep_dir("replaced");
+  write_sweep(d, "[1, 2]");
+  const fs::path copy = d / "dustagg_copy";
+  fs::copy_file(DUSTAGG_BINARY, copy);
+  fs::permissions(copy, fs::perms::owner_all);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen((d / "err.txt").c_str(), "w", stderr);
+    execl(copy.c_str(), copy.c_str(), "sweep", (d / "sweep.toml").c_str(), "-o", (d / "out").c_str(), "-j", "1",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Once the first run has finished, the program file goes away (as a linker or a package
+  // manager removes it before writing the new one); at least two runs are still to start.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(d / "out/runs/p0_s1/summary.json") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  fs::remove(copy);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(d / "err.txt");
+  int complete = 0;
+  for (const auto& e : fs::directory_iterator(d / "out/runs")) complete += fs::exists(e.path() / "summary.json");
+  EXPECT_EQ(complete, 4);
+}
+
 // SIGTERM to the sweep (a scheduler's time limit, Ctrl-C) reaches the running runs, which
 // checkpoint and stop; the sweep starts nothing more and exits with 128 + 15; the same command
 // then finishes the sweep with the table of a sweep never stopped.

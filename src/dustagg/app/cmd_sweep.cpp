@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -46,7 +47,9 @@ void catch_stop_signals() {
 }
 
 // Starts `dustagg run` for one folder. The child dies with the sweep (PR_SET_PDEATHSIG), so
-// a killed sweep leaves no run behind that could race the resumed one.
+// a killed sweep leaves no run behind that could race the resumed one. It executes
+// /proc/self/exe, the sweep's own program, even where the file has been replaced (a rebuild
+// or an upgrade while the sweep runs): every run of a sweep runs the same code.
 pid_t spawn_run(const fs::path& run_dir) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   const std::string cfg = (run_dir / "config.in.toml").string();
@@ -57,6 +60,7 @@ pid_t spawn_run(const fs::path& run_dir) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  const std::string exec_failed = "dustagg sweep: cannot start the run process (" + self + "): ";
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("cannot start a run process for " + out);
@@ -71,7 +75,11 @@ pid_t spawn_run(const fs::path& run_dir) {
       ::dup2(fd, STDERR_FILENO);
       ::close(fd);
     }
-    ::execv(self.c_str(), argv.data());
+    ::execv("/proc/self/exe", argv.data());
+    const char* why = std::strerror(errno);
+    [[maybe_unused]] ssize_t w = ::write(STDERR_FILENO, exec_failed.data(), exec_failed.size());
+    w = ::write(STDERR_FILENO, why, std::strlen(why));
+    w = ::write(STDERR_FILENO, "\n", 1);
     ::_exit(127);
   }
   return pid;
