@@ -28,7 +28,7 @@ double critical_speed(const PairConstants& pc, double m0) {
 
 struct Outcome { bool bonded; double rel_speed_after; };
 
-Outcome collide(double relative_speed) {
+Outcome collide(double relative_speed, double dt_tc = 0.1) {
   const MaterialInputs ice = ice_preset();
   const double r = ice.radius_m;
   const PairConstants pc = derive_pair_constants(ice, ice);
@@ -36,8 +36,10 @@ Outcome collide(double relative_speed) {
   Particles p;
   p.add({-r - gap, 0, 0}, {0.5 * relative_speed, 0, 0}, {}, r, ice.density_kg_m3);
   p.add({r + gap, 0, 0}, {-0.5 * relative_speed, 0, 0}, {}, r, ice.density_kg_m3);
-  Simulation sim(std::move(p), PeriodicBox({60 * r, 60 * r, 60 * r}), fixtures::ice_settings(0.0));
-  sim.run(20000);  // ~ 300 normal oscillation periods
+  SimulationSettings settings = fixtures::ice_settings(0.0);
+  settings.dt_over_tc = dt_tc;
+  Simulation sim(std::move(p), PeriodicBox({60 * r, 60 * r, 60 * r}), settings);
+  sim.run(static_cast<std::uint64_t>(2000.0 / dt_tc));  // 2000 t_c, ~ 300 normal oscillation periods
   const auto& q = sim.particles();
   return {sim.contact_count() == 1, q.v[1].x - q.v[0].x};
 }
@@ -53,15 +55,20 @@ TEST(Collision, CriticalSpeedOfIce) {
   EXPECT_NEAR(critical_speed(pc, monomer_mass(ice)), 5.95, 0.01);  // m/s, relative speed
 }
 
+// At 0.1 t_c and at half of it. The contact forms and breaks within a step, which costs an
+// error of order F_c v dt in the loop's loss (docs/physics.md): at these speeds (6 m/s) one step
+// of 0.1 t_c moves the overlap by 0.14 delta_c.
 TEST(Collision, SticksBelowAndSeparatesAboveTheCriticalSpeed) {
   const MaterialInputs ice = ice_preset();
   const double v_crit = critical_speed(derive_pair_constants(ice, ice), monomer_mass(ice));
-  const Outcome slow = collide(0.9 * v_crit);
-  EXPECT_TRUE(slow.bonded);
-  const Outcome fast = collide(1.1 * v_crit);
-  EXPECT_FALSE(fast.bonded);
-  // Energy balance of the rebound: (1/2) mu v_out^2 = (1/2) mu v_in^2 - E_loop.
-  const double expected = v_crit * std::sqrt(1.1 * 1.1 - 1.0);
-  EXPECT_GT(fast.rel_speed_after, 0.0);
-  EXPECT_NEAR(fast.rel_speed_after, expected, 0.05 * expected);
+  for (double dt_tc : {0.1, 0.05}) {
+    const Outcome slow = collide(0.9 * v_crit, dt_tc);
+    EXPECT_TRUE(slow.bonded) << dt_tc;
+    const Outcome fast = collide(1.1 * v_crit, dt_tc);
+    EXPECT_FALSE(fast.bonded) << dt_tc;
+    // Energy balance of the rebound: (1/2) mu v_out^2 = (1/2) mu v_in^2 - E_loop.
+    const double expected = v_crit * std::sqrt(1.1 * 1.1 - 1.0);
+    EXPECT_GT(fast.rel_speed_after, 0.0) << dt_tc;
+    EXPECT_NEAR(fast.rel_speed_after, expected, 0.05 * expected) << dt_tc;
+  }
 }
