@@ -6,7 +6,9 @@
 #include "dustagg/io/config.hpp"
 #include "dustagg/io/error.hpp"
 #include "dustagg/io/extxyz.hpp"
+#include "dustagg/io/table_writer.hpp"
 #include "dustagg/sweep/sweep.hpp"
+#include "support/cli.hpp"
 
 using namespace dustagg;
 
@@ -155,4 +157,41 @@ TEST(Config, EveryExampleValidates) {
   EXPECT_EQ(shared.compressions.size(), 5u);  // one per seed
   EXPECT_EQ(shared.runs.size(), 25u);
   EXPECT_EQ(checked, 4);
+}
+
+// A table continued from a checkpoint: cut back to what the checkpoint recorded and appended
+// to, also where the stage had closed it after the checkpoint (a checkpoint at the stage's
+// last step, the run stopped after the stage ended).
+TEST(TableWriter, ResumesFromACheckpointAlsoAfterTheTableWasClosed) {
+  const std::filesystem::path d = fixtures::fresh_dir("table_resume");
+  {
+    TableWriter ref((d / "ref.tsv").string(), {"step", "value"});
+    ref.write({1, 0.5});
+    ref.write({3, 0.25});
+    ref.close();
+  }
+  for (const bool closed : {false, true}) {
+    const std::string path = (d / (closed ? "closed.tsv" : "open.tsv")).string();
+    std::uint64_t at = 0;
+    {
+      TableWriter t(path, {"step", "value"});
+      t.write({1, 0.5});
+      at = t.flushed_size();  // the checkpoint
+      t.write({2, 9.0});      // after it: dropped on resume
+      if (closed) t.close();
+    }
+    EXPECT_EQ(std::filesystem::exists(path), closed);
+    TableWriter resumed = TableWriter::resume(path, 2, at);
+    resumed.write({3, 0.25});
+    resumed.close();
+    EXPECT_EQ(fixtures::slurp(path), fixtures::slurp(d / "ref.tsv")) << closed;
+    EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  }
+  // Neither the table nor its partial: the error names the file.
+  try {
+    TableWriter::resume((d / "none.tsv").string(), 2, 10);
+    ADD_FAILURE() << "resumed a table that does not exist";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("none.tsv.partial: it is missing"), std::string::npos) << e.what();
+  }
 }

@@ -21,6 +21,10 @@ TableWriter::TableWriter(const std::string& path, std::size_t ncols, char separa
     : path_(path), ncols_(ncols), sep_(separator) {
   const std::string partial = path + ".partial";
   std::error_code ec;
+  // A checkpoint taken at the stage's last step, and the run stopped after the stage had closed
+  // its table: the closed table is the partial one plus what came after the checkpoint, so it
+  // goes back to being the partial one.
+  if (!std::filesystem::exists(partial, ec) && std::filesystem::exists(path, ec)) std::filesystem::rename(path, partial, ec);
   const std::uintmax_t size = std::filesystem::file_size(partial, ec);
   if (ec || size < resume_at_bytes)
     throw std::runtime_error("cannot resume " + partial + ": it is missing or shorter than the checkpoint records (" +

@@ -14,6 +14,8 @@ class TableWriter {
   TableWriter(const std::string& path, const std::vector<std::string>& columns, char separator = '\t');
   // Continues a table from a checkpoint: NAME.partial is cut back to the `resume_at_bytes` it
   // held when the checkpoint was written (rows written after it are dropped) and appended to.
+  // Where the table was closed after the checkpoint (the checkpoint came at the stage's last
+  // step), NAME is taken back as NAME.partial.
   static TableWriter resume(const std::string& path, std::size_t ncols, std::uint64_t resume_at_bytes,
                             char separator = '\t');
   // Flushes and returns the bytes written so far, header included: what a checkpoint records.
