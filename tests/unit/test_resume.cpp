@@ -27,7 +27,8 @@ using dustagg::fixtures::slurp;
 namespace {
 
 // Every stage and phase: relax (steps 1-300), shrink, settle, stretch, dynamics; about 59,000
-// steps in all, a checkpoint every 777.
+// steps in all, a checkpoint every 777. The stretch takes its own time step (0.2 t_c, the
+// others 0.1), which a resumed stretch must take again and the dynamics after it give back.
 const char* kRun = R"([material]
 preset = "ice"
 [generate]
@@ -46,6 +47,7 @@ average_steps = 300
 stop_phi_fraction = 0.6
 stop_stress_fraction = 0.0
 snapshot_phi = [0.08]
+dt_tc = 0.2
 [dynamics]
 steps = 700
 [output]
@@ -112,7 +114,20 @@ TEST(Resume, KilledAtRandomStepsAndResumedEqualsTheUninterruptedRun) {
   expect_same_outputs(ref / "out", d / "out");
   EXPECT_TRUE(dustagg::checkpoint_files((d / "out").string()).empty()) << "a finished run keeps no checkpoints";
   EXPECT_NE(slurp(d / "log.txt").find("resume: continuing the compress stage"), std::string::npos);
-  EXPECT_NE(slurp(d / "log.txt").find("resume: continuing the dynamics stage"), std::string::npos);
+  // The last kill falls in the dynamics. It resumes there if a checkpoint (every 777 steps) came
+  // between the dynamics' start and the kill; otherwise from the newest checkpoint in the
+  // stretch. With this configuration the stretch ends on a checkpoint (step 34188 = 44 x 777)
+  // and no checkpoint follows before the kill, so the run resumes at the stretch's last step,
+  // whose stress table the stage had already closed (TableWriter::resume takes it back).
+  const std::uint64_t kill_in_dynamics = kills.back();
+  const std::uint64_t first_checkpoint_after_stretch = (stretch_end / 777 + 1) * 777;
+  if (first_checkpoint_after_stretch < kill_in_dynamics)
+    EXPECT_NE(slurp(d / "log.txt").find("resume: continuing the dynamics stage"), std::string::npos);
+  else
+    EXPECT_NE(slurp(d / "log.txt").find("resume: continuing the stretch stage from step " +
+                                        std::to_string(stretch_end / 777 * 777)),
+              std::string::npos)
+        << slurp(d / "log.txt");
 }
 
 TEST(Resume, ADamagedNewestCheckpointIsPassedOverForThePreviousOne) {

@@ -110,6 +110,29 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
 }
 
 // [stretch] average_strain sets the window by strain: average_steps = round(strain L_x0 / (2 v_b dt)).
+// [stretch] dt_tc: the stretch of a run that compresses at 0.1 t_c and stretches at 0.2 equals,
+// byte for byte, the stretch of its compressed state in a run of its own at 0.2 t_c (as
+// scripts/dt_check_N1024.sh stretches saved aggregates); the summary gives both steps.
+TEST(Tensile, TheStretchsOwnTimeStepEqualsAStretchOfTheCompressedStateAtThatStep) {
+  const fs::path d = sweep_dir("stretch_dt");
+  std::string whole = kTinyTensile;
+  whole.replace(whole.find("[output]"), 8, "dt_tc = 0.2\n[output]");
+  std::ofstream(d / "whole.toml") << whole;
+  ASSERT_EQ(run("run " + (d / "whole.toml").string() + " -o " + (d / "whole").string()), 0);
+  std::string stretch = kTinyTensile;
+  stretch = stretch.substr(stretch.find("[stretch]"));
+  std::ofstream(d / "stretch.toml") << "[material]\npreset = \"ice\"\n[particles]\nstate = \""
+                                    << (d / "whole" / "compressed.state").string()
+                                    << "\"\n[integrator]\ndt_tc = 0.2\n" << stretch;
+  ASSERT_EQ(run("run " + (d / "stretch.toml").string() + " -o " + (d / "stretch").string()), 0);
+  const std::string a = slurp(d / "whole" / "stress.csv");
+  EXPECT_GT(a.size(), 200u);
+  EXPECT_EQ(a, slurp(d / "stretch" / "stress.csv"));
+  const auto s = nlohmann::json::parse(slurp(d / "whole" / "summary.json"));
+  EXPECT_DOUBLE_EQ(s["stretch"]["dt_s"].get<double>(), 2.0 * s["dt_s"].get<double>());
+  EXPECT_NE(slurp(d / "whole" / "config.toml").find("dt_tc = 0.2"), std::string::npos);
+}
+
 TEST(Tensile, AWindowGivenAsAStrainSpansThatStrain) {
   const fs::path d = sweep_dir("window_strain");
   std::string cfg = kTinyTensile;

@@ -466,8 +466,12 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
     if (cfg.stretch && !skip_stage("stretch")) {
       stage = "stretch";
       const StretchConfig& sc = *cfg.stretch;
-      std::cout << "stretch: v_b = " << sc.boundary_speed_m_s << " m/s from phi = " << sim.filling_factor()
-                << ", windows of ";
+      // The stretch's own time step, if it has one (also when resuming within the stretch: the
+      // checkpoint's simulation starts with [integrator] dt_tc); later stages get the integrator's back.
+      if (sc.dt_tc > 0) sim.set_dt_over_tc(sc.dt_tc);
+      std::cout << "stretch: v_b = " << sc.boundary_speed_m_s << " m/s from phi = " << sim.filling_factor();
+      if (sc.dt_tc > 0) std::cout << ", dt = " << sc.dt_tc << " t_c";
+      std::cout << ", windows of ";
       if (sc.average_strain > 0) std::cout << sc.average_strain << " of strain\n";
       else std::cout << sc.average_steps << " steps\n";
       TableWriter table = open_stage_table("stress.csv", {"step", "time_s", "Lx_m", "phi", "Px_Pa", "diss_normal_J",
@@ -502,11 +506,12 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
                             {"window_at_max", r.window_at_max},
                             {"maximum_may_be_unresolved", maximum_may_be_unresolved(r)},
                             {"strain_at_max", r.strain_at_max}, {"window_strain", r.window_strain},
-                            {"wall_time_s", wall}};
+                            {"dt_s", sim.dt()}, {"wall_time_s", wall}};
       if (sc.average_strain > 0) summary["stretch"]["average_strain"] = sc.average_strain;
       std::cout << "stretch: tensile strength " << r.tensile_strength_Pa << " Pa at phi = " << r.phi_at_max
                 << " (phi_init = " << r.phi_init << "), " << r.steps << " steps, " << wall << " s; stopped: "
                 << r.stop_reason << "\n";
+      if (sc.dt_tc > 0) sim.set_dt_over_tc(cfg.dt_tc);
     }
     if (cfg.dynamics) {
       stage = "dynamics";

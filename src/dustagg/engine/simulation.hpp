@@ -77,6 +77,12 @@ class Simulation {
 
   // Changes the normal damping k_n from the next step on (e.g. to relax an aggregate).
   void set_damping_kn(double k_n);
+  // Changes the time step from the next step on, between two steps (where the velocities are
+  // whole-step ones: the next half kick then takes half of the new step).
+  void set_dt_over_tc(double dt_over_tc) {
+    settings_.dt_over_tc = dt_over_tc;
+    dt_ = dt_over_tc * base_.t_c;
+  }
 
   // Switches the options that never change a result (the SIMD batch, the prefetch), so that
   // they can be timed against each other on one state (bench/interleaved_ab.cpp).

@@ -245,6 +245,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     sc.stop_windows_below = st.integer("stop_windows_below", sc.stop_windows_below, 1, 1ull << 30);
     sc.max_steps = st.integer("max_steps", sc.max_steps, 1, 1ull << 50);
     sc.snapshot_phi = st.filling_factors("snapshot_phi", 0, 1);
+    sc.dt_tc = st.number("dt_tc", sc.dt_tc, 0, 0.3, "t_c: the stretch's own time step", true);
     st.reject_unknown();
     c.stretch = sc;
   }
@@ -319,6 +320,7 @@ std::string to_toml(const RunConfig& c) {
       << "\nmax_steps = " << c.stretch->max_steps << "\nsnapshot_phi = [";
     for (std::size_t k = 0; k < c.stretch->snapshot_phi.size(); ++k) o << (k ? ", " : "") << c.stretch->snapshot_phi[k];
     o << "]\n";
+    if (c.stretch->dt_tc > 0) o << "dt_tc = " << c.stretch->dt_tc << "\n";
   }
   if (c.dynamics)
     o << "\n[dynamics]\nsteps = " << c.dynamics->steps << "\nboundary_speed = [" << c.dynamics->boundary_speed_m_s.x
