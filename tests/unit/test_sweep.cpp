@@ -109,7 +109,6 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
   EXPECT_NEAR(s["stretch"]["window_strain"].get<double>(), window_strain, 1e-9 * window_strain);
 }
 
-// [stretch] average_strain sets the window by strain: average_steps = round(strain L_x0 / (2 v_b dt)).
 // [stretch] dt_tc: the stretch of a run that compresses at 0.1 t_c and stretches at 0.2 equals,
 // byte for byte, the stretch of its compressed state in a run of its own at 0.2 t_c (as
 // scripts/dt_check_N1024.sh stretches saved aggregates); the summary gives both steps.
@@ -133,6 +132,7 @@ TEST(Tensile, TheStretchsOwnTimeStepEqualsAStretchOfTheCompressedStateAtThatStep
   EXPECT_NE(slurp(d / "whole" / "config.toml").find("dt_tc = 0.2"), std::string::npos);
 }
 
+// [stretch] average_strain sets the window by strain: average_steps = round(strain L_x0 / (2 v_b dt)).
 TEST(Tensile, AWindowGivenAsAStrainSpansThatStrain) {
   const fs::path d = sweep_dir("window_strain");
   std::string cfg = kTinyTensile;
