@@ -2,7 +2,8 @@
 """Two stretches of the same compressed aggregate, seed by seed, compared through their
 stress.csv and summary.json: the strengths' ratio (B over A), where the maximum came, how far
 apart the two stress curves lie (window by window, in units of A's strength), and the ratio of
-the energy dissipated by the end of A's stretch. Windows are matched by their filling factor
+the energy dissipated by the end of A's stretch, and where a run kept its thermo.tsv, how far
+its energy balance drifted (in units of the boundary work). Windows are matched by their filling factor
 (the box's length), so that the two may use different time steps as long as their windows
 span the same time, as scripts/dt_check_N1024.sh arranges.
 
@@ -28,13 +29,27 @@ def read_stress(folder):
     return phi, p, diss
 
 
+def energy_drift(folder):
+    """The largest change of the energy balance (kinetic + elastic + dissipated - boundary
+    work) over the run, in units of the largest boundary work done by then, from thermo.tsv;
+    None where the run kept no thermo.tsv."""
+    path = os.path.join(folder, "thermo.tsv")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        rows = list(csv.DictReader(f, delimiter="\t"))
+    b0 = float(rows[0]["balance_J"])
+    work = max(abs(float(r["boundary_work_J"])) for r in rows)
+    return max(abs(float(r["balance_J"]) - b0) for r in rows) / work
+
+
 def main(argv):
     if len(argv) < 4:
         print(__doc__.strip(), file=sys.stderr)
         return 2
     a_pat, b_pat, seeds = argv[1], argv[2], argv[3:]
     print("seed\tP_max A [Pa]\tP_max B [Pa]\tB/A\tphi_at_max A\tphi_at_max B\tcurves: max |dP|/P_max A\t"
-          "rms dP/P_max A\tdissipated B/A\twindows")
+          "rms dP/P_max A\tdissipated B/A\twindows\tenergy drift A\tenergy drift B")
     ratios, rms_all = [], []
     for s in seeds:
         a_dir, b_dir = a_pat.format(seed=s), b_pat.format(seed=s)
@@ -53,9 +68,10 @@ def main(argv):
         r = sb["tensile_strength_Pa"] / pmax
         ratios.append(r)
         rms_all.append(rms)
-        print("%s\t%.5g\t%.5g\t%.3f\t%.4f\t%.4f\t%.3f\t%.3f\t%.3f\t%d" % (
+        drifts = ["%.2e" % d if d is not None else "-" for d in (energy_drift(a_dir), energy_drift(b_dir))]
+        print("%s\t%.5g\t%.5g\t%.3f\t%.4f\t%.4f\t%.3f\t%.3f\t%.3f\t%d\t%s\t%s" % (
             s, pmax, sb["tensile_strength_Pa"], r, sa["phi_at_max"], sb["phi_at_max"],
-            max(abs(x) for x in dp), rms, d_b[n - 1] / d_a[n - 1], n))
+            max(abs(x) for x in dp), rms, d_b[n - 1] / d_a[n - 1], n, drifts[0], drifts[1]))
     if len(ratios) > 1:
         mean = statistics.mean(ratios)
         se = statistics.stdev(ratios) / math.sqrt(len(ratios))

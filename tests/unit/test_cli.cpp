@@ -78,7 +78,7 @@ TEST(Cli, BadInputsGiveOneLineErrors) {
       {"malformed xyz", "[particles]\nfile=\"broken.xyz\"\n[dynamics]\nsteps=10\n", "broken.xyz:4: pos: 'oops' is not a finite number"},
       {"wrong type", "[particles]\nfile=\"pair.xyz\"\n[dynamics]\nsteps=\"ten\"\n", "steps must be an integer"},
       {"time step too large", "[particles]\nfile=\"pair.xyz\"\n[integrator]\ndt_tc=0.5\n[dynamics]\nsteps=10\n", "dt_tc must be in (0, 0.3]"},
-      {"stretch's time step too large", "[particles]\nfile=\"pair.xyz\"\n[stretch]\ndt_tc=0.4\n", "[stretch] dt_tc must be in (0, 0.3]"},
+      {"stretch's time step too large", "[particles]\nfile=\"pair.xyz\"\n[stretch]\ndt_tc=0.6\n", "[stretch] dt_tc must be in (0, 0.5]"},
       {"unknown section", "[particles]\nfile=\"pair.xyz\"\n[dynamic]\nsteps=10\n", "unknown section 'dynamic' (did you mean [dynamics]?)"},
       {"v_b above c_s,eff", "[generate]\nkind=\"bcca\"\nn=32\n[compress]\ntarget_filling_factor=0.1\n[stretch]\nboundary_speed=5.0\n",
        "boundary_speed = 5 m/s is not below the effective sound speed"},

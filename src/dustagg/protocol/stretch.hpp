@@ -28,9 +28,9 @@ struct StretchConfig {
   std::uint64_t max_steps = 1ull << 40;
   std::vector<double> snapshot_phi;     // write a snapshot when phi first falls to each value
   // If > 0, the stretch's own time step in units of t_c, in place of [integrator] dt_tc (which
-  // the compression before it and any stage after it keep). A stretch at 0.2 or 0.3 t_c gives
-  // the strength of one at 0.1 t_c to about 2% in a half or a third of the steps
-  // (docs/results.md); average_steps counts steps of this dt.
+  // the compression before it and any stage after it keep). At phi_init = 0.1 a stretch at 0.2
+  // to 0.4 t_c gives the strength of one at 0.1 t_c to about 2% in a half to a quarter of the
+  // steps, and 0.6 t_c is unstable (docs/results.md); average_steps counts steps of this dt.
   double dt_tc = 0.0;
 };
 
