@@ -11,7 +11,8 @@ difference, and the ratio of the summed compression steps (what the protocol sav
       [--smooth 10] [--phi 0.03 0.05 0.07 0.09]
 
 The first LABEL=PATTERN is the reference. A PATTERN names a run folder (summary.json,
-stress.csv, compress.tsv) with {seed} in place of the seed, e.g.
+stress.csv, compress.tsv; a run stretched from a snapshot of another run's compression has
+no compress.tsv, and then its thermo.tsv gives the coordination) with {seed} in place of the seed, e.g.
 "floor=results/fast_compression_N1024/dt0.1/p1_s{seed}". Seeds missing from any protocol
 are left out. With no protocols given, the fast-compression check's six
 (results/fast_compression_N1024) are compared.
@@ -45,9 +46,18 @@ def run_numbers(folder, smooth, phis):
         px = [float(r["Px_Pa"]) for r in csv.DictReader(f)]
     # Running mean over `smooth` consecutive windows; its maximum is a broad peak's height.
     broad = max(statistics.mean(px[k:k + smooth]) for k in range(max(1, len(px) - smooth + 1)))
-    ws = windows(os.path.join(folder, "compress.tsv"))
-    pressures = [(near(ws, p) or (float("nan"),))[0] for p in phis]
-    return s["tensile_strength_Pa"], broad, s["compress"]["compress_steps"], pressures, s["compress"]["coordination"]
+    nan = float("nan")
+    # A run stretched from a snapshot of a compression made elsewhere (the Fig. 5 sweep's
+    # shared compressions) has no compress.tsv or compress section: its compression's numbers
+    # are NaN, its coordination that of the stretch's first thermo row.
+    tsv = os.path.join(folder, "compress.tsv")
+    ws = windows(tsv) if os.path.exists(tsv) else []
+    pressures = [(near(ws, p) or (nan,))[0] for p in phis]
+    if s.get("compress"):
+        return s["tensile_strength_Pa"], broad, s["compress"]["compress_steps"], pressures, s["compress"]["coordination"]
+    with open(os.path.join(folder, "thermo.tsv")) as f:
+        first = next(csv.DictReader(f, delimiter="\t"))
+    return s["tensile_strength_Pa"], broad, nan, pressures, 2.0 * float(first["contacts"]) / s["N"]
 
 
 def mean_se(xs):
@@ -100,7 +110,8 @@ def main():
             print(f"  {lab:12s} {name:8s} ratio {rm:.3f} (sd {rsd:.3f}, se {rse:.3f}); difference "
                   f"{dm:+.0f} +- {dse:.0f} Pa = {dm / refm:+.3f} +- {dse / refm:.3f} of the reference's mean")
         steps = sum(data[s][lab][2] for s in seeds) / sum(data[s][ref][2] for s in seeds)
-        print(f"  {lab:12s} compression steps {steps:.3f} of {ref}'s")
+        if not math.isnan(steps):
+            print(f"  {lab:12s} compression steps {steps:.3f} of {ref}'s")
         dm, _, dse = mean_se([data[s][lab][4] - data[s][ref][4] for s in seeds])
         print(f"  {lab:12s} coordination at phi_init {dm:+.4f} +- {dse:.4f}")
         for j, phi in enumerate(args.phi):

@@ -158,10 +158,17 @@ TEST(Config, EveryExampleValidates) {
   // Three floors x ten seeds each, every run stretching at its own time step.
   for (const char* name : {"sweep_fast_compression_dt0.1_N1024.toml", "sweep_fast_compression_dt0.2_N1024.toml"})
     EXPECT_EQ(plan_sweep(dir + "/" + name).runs.size(), 30u) << name;
+  EXPECT_EQ(plan_sweep(dir + "/sweep_fast_protocol_N4096.toml").runs.size(), 5u);
   const SweepPlan shared = plan_sweep(dir + "/sweep_phi_N4096.toml");
   EXPECT_EQ(shared.compressions.size(), 5u);  // one per seed
   EXPECT_EQ(shared.runs.size(), 25u);
   EXPECT_EQ(checked, 4);
+  // The benchmarks' run configs too (bench/: the fiducial run's cost is measured with them).
+  const std::string bench = std::string(DUSTAGG_SOURCE_DIR) + "/bench";
+  EXPECT_NO_THROW(load_run_config(bench + "/fiducial_compression_start.toml"));
+  const RunConfig fast = load_run_config(bench + "/fiducial_fast.toml");
+  ASSERT_TRUE(fast.stretch.has_value());
+  EXPECT_DOUBLE_EQ(fast.stretch->dt_tc, 0.4);
 }
 
 // A table continued from a checkpoint: cut back to what the checkpoint recorded and appended
