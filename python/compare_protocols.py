@@ -72,7 +72,20 @@ def main():
     ap.add_argument("--smooth", type=int, default=10, help="windows in the running mean (default 10)")
     ap.add_argument("--phi", type=float, nargs="+", default=[0.03, 0.05, 0.07, 0.09])
     ap.add_argument("protocols", nargs="*", help="LABEL=PATTERN, the first the reference")
-    args = ap.parse_args()
+    # --seeds takes the integers after it, so that protocols may come before or after it.
+    argv, seeds = sys.argv[1:], None
+    if "--seeds" in argv:
+        k = argv.index("--seeds")
+        end = k + 1
+        while end < len(argv) and argv[end].isdigit():
+            end += 1
+        seeds = [int(a) for a in argv[k + 1:end]]
+        if not seeds:
+            ap.error("--seeds needs at least one seed")
+        argv = argv[:k] + argv[end:]
+    args = ap.parse_args(argv)
+    if seeds is not None:
+        args.seeds = seeds
     protocols = [p.split("=", 1) for p in (args.protocols or FAST_COMPRESSION)]
     if any(len(p) != 2 or "{seed}" not in p[1] for p in protocols):
         raise SystemExit("each protocol is LABEL=PATTERN with {seed} in the pattern")
