@@ -3,12 +3,12 @@
 # threads, its output lines stamped with the time (seconds since the epoch) and, every 30 s,
 # the host's share of the two vCPUs (user and steal from /proc/stat, in percent of one vCPU,
 # so 200 = both), which tells a slow stretch from a busy host. Nothing else should run.
-#   Usage: bench/time_fiducial.sh [CONFIG=bench/fiducial_fast.toml] [OUT=out/fidfast] [KEEP=results/fiducial_fast_N16384] [THREADS=2]
-# The run resumes from its checkpoint if stopped (--resume); KEEP gets its summary.json,
-# stress.csv, compress.tsv, thermo.tsv, config.toml and the two logs.
+#   Usage: bench/time_fiducial.sh [CONFIG=bench/fiducial_fast.toml] [OUT=out/fidfast] [KEEP=results/fiducial_fast_dt0.4_N16384] [THREADS=2]
+# The run resumes from its checkpoint if stopped (--resume; the logs are appended to); KEEP gets
+# its summary.json, stress.csv, compress.tsv, thermo.tsv, config.toml and the two logs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-CONFIG=${1:-bench/fiducial_fast.toml}; OUT=${2:-out/fidfast}; KEEP=${3:-results/fiducial_fast_N16384}; THREADS=${4:-2}
+CONFIG=${1:-bench/fiducial_fast.toml}; OUT=${2:-out/fidfast}; KEEP=${3:-results/fiducial_fast_dt0.4_N16384}; THREADS=${4:-2}
 [ -x build/dustagg ] || scripts/setup.sh build
 mkdir -p "$OUT" "$KEEP"
 cpu() { awk '/^cpu /{print $2 + $3, $9}' /proc/stat; }  # user+nice and steal, in clock ticks
@@ -22,11 +22,11 @@ sample() {
     u0=$u1; s0=$s1
   done
 }
-sample > "$OUT.cpu.log" & sampler=$!
+sample >> "$OUT.cpu.log" & sampler=$!
 trap 'kill $sampler 2>/dev/null' EXIT
 # Line-buffered, so that each line gets its own time.
 stdbuf -oL build/dustagg run "$CONFIG" -o "$OUT" --threads "$THREADS" --resume 2>&1 |
-  while IFS= read -r line; do echo "$(date +%s) $line"; done > "$OUT.timing.log"
+  while IFS= read -r line; do echo "$(date +%s) $line"; done >> "$OUT.timing.log"
 cp "$OUT"/{summary.json,stress.csv,compress.tsv,thermo.tsv,config.toml} "$KEEP/"
 cp "$OUT.timing.log" "$KEEP/timing.log"; cp "$OUT.cpu.log" "$KEEP/cpu_user_steal_percent.log"
 tail -3 "$KEEP/timing.log"

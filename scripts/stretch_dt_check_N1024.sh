@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # How large may the stretch's time step be? Session 14 (scripts/dt_check_N1024.sh) showed the
-# strength the same from 0.05 to 0.3 t_c; this takes the stretch further, to DT_TC t_c, on the
+# strength the same from 0.05 to 0.3 t_c; this takes the stretch to larger steps, on the
 # aggregates of the fast compression (examples/sweep_fast_compression_dt0.2_N1024.toml, point
 # p2: faces at a constant 1 m/s at 0.2 t_c, seeds 11-20), the compression that makes the
 # fiducial run cheap (docs/performance.md, "The fiducial run").
