@@ -245,9 +245,9 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     sc.stop_windows_below = st.integer("stop_windows_below", sc.stop_windows_below, 1, 1ull << 30);
     sc.max_steps = st.integer("max_steps", sc.max_steps, 1, 1ull << 50);
     sc.snapshot_phi = st.filling_factors("snapshot_phi", 0, 1);
-    // A slow stretch tolerates more than a collision: up to 0.5 t_c (12 steps per normal
-    // oscillation) checked against 0.2 t_c (docs/results.md, "How large may the stretch's
-    // time step be?").
+    // A slow stretch tolerates more than a collision. At phi_init = 0.1, 0.4 t_c gives the
+    // strength of 0.2 t_c to 0.5% and 0.5 t_c to 2%, and 0.6 t_c is unstable (a spin mode,
+    // not the normal oscillation): docs/results.md, "How large may the stretch's time step be?".
     sc.dt_tc = st.number("dt_tc", sc.dt_tc, 0, 0.5, "t_c: the stretch's own time step", true);
     st.reject_unknown();
     c.stretch = sc;
