@@ -59,6 +59,23 @@ TEST(Jkr, ForceIsTheDerivativeOfTheEnergy) {
   }
 }
 
+TEST(Jkr, StiffnessIsTheDerivativeOfTheForce) {
+  const PairConstants pc = derive_pair_constants(ice_preset(), ice_preset());
+  for (double d_over_dc : {-0.99, -0.95, -0.6, -0.2, 0.0, 0.5, 1.0, 1.2114, 2.0, 5.0}) {
+    const double delta = d_over_dc * pc.delta_c;
+    const double h = 1e-6 * pc.delta_c;
+    const double dF = (jkr_normal_force(pc, delta + h) - jkr_normal_force(pc, delta - h)) / (2 * h);
+    const double k = jkr::stiffness_over_Fc_per_deltac(jkr::contact_radius_ratio(delta / pc.delta_c)) * pc.F_c / pc.delta_c;
+    EXPECT_NEAR(k, dF, 1e-6 * std::max(1.0, std::abs(dF) * pc.delta_c / pc.F_c) * pc.F_c / pc.delta_c)
+        << "delta/delta_c=" << d_over_dc;
+  }
+  // At equilibrium (x = 1): 6 / (6^(1/3) 10/3) = 0.99 F_c/delta_c; negative between the
+  // breaking point and the force's minimum -F_c at x = 2^(-2/3) = 0.630.
+  EXPECT_NEAR(jkr::stiffness_over_Fc_per_deltac(1.0), 1.8 / std::cbrt(6.0), 1e-15);
+  EXPECT_LT(jkr::stiffness_over_Fc_per_deltac(0.62), 0.0);
+  EXPECT_GT(jkr::stiffness_over_Fc_per_deltac(0.64), 0.0);
+}
+
 TEST(Jkr, BreakEnergyConstant) {
   EXPECT_NEAR(jkr::break_energy_over_Fc_deltac(), 1.5426, 5e-5);
 }

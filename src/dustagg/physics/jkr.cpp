@@ -18,6 +18,11 @@ double energy_over_Fc_deltac(double x) {
   return 4.0 * kCbrt6 * (0.8 * x2 * x2 * x - 4.0 / 3.0 * x2 * x * std::sqrt(x) + x2 / 3.0);
 }
 
+double stiffness_over_Fc_per_deltac(double x) {
+  const double sx = std::sqrt(x);
+  return 4.0 * (3.0 * x * x - 1.5 * sx) / (kCbrt6 * (4.0 * x - 2.0 / (3.0 * sx)));
+}
+
 double contact_radius_ratio(double d, double guess) {
   const double y_break = std::sqrt(kXBreak);
   if (d <= -1.0) return kXBreak;  // at (or past) the breaking point: the branch ends there

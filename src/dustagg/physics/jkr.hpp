@@ -20,6 +20,11 @@ inline const double kXTouch = std::pow(2.0 / 3.0, 2.0 / 3.0);
 double force_over_Fc(double x);
 double overlap_over_deltac(double x);
 double energy_over_Fc_deltac(double x);
+// The tangent stiffness dF/d(delta) on the stable branch, in F_c/delta_c: the ratio of the
+// x-derivatives of force_over_Fc and overlap_over_deltac. 0.990 at equilibrium (x = 1); it
+// turns negative past the force's minimum -F_c (x < 2^(-2/3) = 0.630) and diverges at the breaking point,
+// where delta(x) has its minimum.
+double stiffness_over_Fc_per_deltac(double x);
 
 // Solves overlap_over_deltac(x) = d for x on the stable branch x >= kXBreak, d >= -1.
 // Newton's method in y = sqrt(x) from a start at or above the root (the function is convex
