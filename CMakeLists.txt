@@ -83,6 +83,7 @@ add_library(dustagg_core
   src/dustagg/physics/strength_model.cpp
   src/dustagg/measure/power_law_fit.cpp
   src/dustagg/measure/structure.cpp
+  src/dustagg/measure/vibration.cpp
   src/dustagg/box/periodic_box.cpp
   src/dustagg/neighbor/verlet_list.cpp
   src/dustagg/neighbor/spatial_order.cpp

@@ -4,6 +4,7 @@ add_executable(dustagg_tests
   unit/test_jkr.cpp
   unit/test_collision.cpp
   unit/test_tangential.cpp
+  unit/test_vibration.cpp
   unit/test_conservation.cpp
   unit/test_invariance.cpp
   unit/test_box_neighbors.cpp
