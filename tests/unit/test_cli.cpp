@@ -34,6 +34,17 @@ const char* kCluster =
     "2\nLattice=\"4e-6 0 0 0 4e-6 0 0 0 4e-6\" Origin=\"-2e-6 -2e-6 -2e-6\" Properties=species:S:1:pos:R:3:velo:R:3\n"
     "M -1e-7 0 0 0.5 0 0\nM 1e-7 0 0 -0.5 0 0\n";
 
+// Thirteen ice monomers at the equilibrium overlap in a cuboctahedron (the centre touches all
+// twelve, each of those four more): their contacts are stable below dt = 0.456 t_c.
+std::string cuboctahedron_xyz() {
+  const std::string s = "1.4069988754203295e-07";  // (2 r0 - delta_0)/sqrt(2) for ice
+  std::string text = "13\nLattice=\"4e-6 0 0 0 4e-6 0 0 0 4e-6\" Origin=\"-2e-6 -2e-6 -2e-6\" Properties=pos:R:3\n0 0 0\n";
+  for (const char* a : {"", "-"})
+    for (const char* b : {"", "-"})
+      text += std::string(a) + s + " " + b + s + " 0\n" + a + s + " 0 " + b + s + "\n0 " + a + s + " " + b + s + "\n";
+  return text;
+}
+
 }  // namespace
 
 TEST(Cli, DynamicsRunWritesConsistentOutputs) {
@@ -70,6 +81,7 @@ TEST(Cli, BadInputsGiveOneLineErrors) {
   write(d / "short.xyz", "2\nLattice=\"4e-6 0 0 0 4e-6 0 0 0 4e-6\" Properties=pos:R:3\n0 0 0\n");
   write(d / "deep.xyz", "2\nLattice=\"4e-6 0 0 0 4e-6 0 0 0 4e-6\" Properties=pos:R:3\n0 0 0\n1.5e-7 0 0\n");
   write(d / "outside.xyz", "2\nLattice=\"4e-6 0 0 0 4e-6 0 0 0 4e-6\" Properties=pos:R:3\n0 0 0\n5e-6 0 0\n");
+  write(d / "cubo.xyz", cuboctahedron_xyz());
   struct Case { std::string name, config, expect; };
   const std::vector<Case> cases = {
       {"unknown key", "[particles]\nfile=\"pair.xyz\"\n[dynamics]\nsteps=10\nstpes=3\n", "unknown key 'stpes' in [dynamics] (did you mean 'steps'?)"},
@@ -79,6 +91,8 @@ TEST(Cli, BadInputsGiveOneLineErrors) {
       {"wrong type", "[particles]\nfile=\"pair.xyz\"\n[dynamics]\nsteps=\"ten\"\n", "steps must be an integer"},
       {"time step too large", "[particles]\nfile=\"pair.xyz\"\n[integrator]\ndt_tc=0.5\n[dynamics]\nsteps=10\n", "dt_tc must be in (0, 0.3]"},
       {"stretch's time step too large", "[particles]\nfile=\"pair.xyz\"\n[stretch]\ndt_tc=0.6\n", "[stretch] dt_tc must be in (0, 0.5]"},
+      {"stretch above the stability bound", "[particles]\nfile=\"cubo.xyz\"\n[stretch]\ndt_tc=0.47\nboundary_speed=0.001\n",
+       "[stretch] dt_tc = 0.47 is at or above the largest stable time step of this aggregate's contacts, 0.4558 t_c"},
       {"unknown section", "[particles]\nfile=\"pair.xyz\"\n[dynamic]\nsteps=10\n", "unknown section 'dynamic' (did you mean [dynamics]?)"},
       {"v_b above c_s,eff", "[generate]\nkind=\"bcca\"\nn=32\n[compress]\ntarget_filling_factor=0.1\n[stretch]\nboundary_speed=5.0\n",
        "boundary_speed = 5 m/s is not below the effective sound speed"},
@@ -152,6 +166,37 @@ TEST(Cli, NumericalFaultStopsWithTheLastGoodState) {
   EXPECT_TRUE(fs::exists(d / "out" / "before_fault.state"));
   EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
   EXPECT_FALSE(fs::exists(d / "out" / "thermo.tsv"));  // only the .partial table is left
+}
+
+// A stretch at or above its aggregate's stability bound (measure/vibration.hpp) is refused when
+// the stretch starts, here after a compression: the compressed state is kept, and stretched
+// from that file below the bound it runs, with the same bound in its summary.
+TEST(Cli, StretchAboveTheStabilityBoundIsRefusedAfterTheCompression) {
+  const fs::path d = fresh_dir("stable_dt");
+  const std::string compress =
+      "[generate]\nkind = \"bcca\"\nn = 128\nseed = 3\n[integrator]\ndt_tc = 0.2\n[compress]\n"
+      "target_filling_factor = 0.5\nspeed_factor = 0.25\nmin_face_speed = 1.0\nsettle_steps = 2000\naverage_steps = 500\n";
+  write(d / "run.toml", compress + "[stretch]\ndt_tc = 0.5\nboundary_speed = 0.01\n[output]\nthermo_every = 100000\n");
+  const Result r = run_cli("run " + (d / "run.toml").string() + " -o " + (d / "out").string(), d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("[stretch] dt_tc = 0.5 is at or above the largest stable time step"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the compressed state is in " + (d / "out" / "compressed.state").string()), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::exists(d / "out" / "compressed.state"));
+  EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
+  EXPECT_FALSE(fs::exists(d / "out" / "stress.csv"));
+  const std::size_t at = r.err.find("time step of this aggregate's contacts, ");
+  ASSERT_NE(at, std::string::npos);
+  const double bound = std::stod(r.err.substr(at + 40));
+  EXPECT_LT(bound, 0.5);
+  EXPECT_GT(bound, 0.45);
+  write(d / "again.toml", "[particles]\nstate = \"" + (d / "out" / "compressed.state").string() +
+                              "\"\n[stretch]\ndt_tc = 0.45\nboundary_speed = 0.01\naverage_steps = 100\nmax_steps = 300\n"
+                              "[output]\nthermo_every = 100000\n");
+  const Result again = run_cli("run " + (d / "again.toml").string() + " -o " + (d / "again").string(), d);
+  ASSERT_EQ(again.code, 0) << again.err;
+  const auto summary = nlohmann::json::parse(slurp(d / "again" / "summary.json"));
+  EXPECT_NEAR(summary["stretch"]["stable_dt_tc"].get<double>(), bound, 1e-3 * bound);  // the message has 4 digits
+  EXPECT_GT(summary["stretch"]["stable_dt_tc_final"].get<double>(), 0.0);
 }
 
 // The energy guard trips when the balance drifts past [integrator] max_energy_drift; set

@@ -39,6 +39,7 @@
 #include "dustagg/io/state_file.hpp"
 #include "dustagg/io/table_writer.hpp"
 #include "dustagg/io/thermo_writer.hpp"
+#include "dustagg/measure/vibration.hpp"
 #include "dustagg/neighbor/spatial_order.hpp"
 #include "dustagg/protocol/compress.hpp"
 #include "dustagg/protocol/dynamics.hpp"
@@ -187,6 +188,37 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
+// The largest time step, in t_c, that velocity Verlet integrates stably on the contacts of
+// `sim` (measure/vibration.hpp; 0 where it has none), with the highest frequency it comes from.
+struct StabilityBound {
+  measure::HighestFrequency hf;
+  double omega_tc = 0.0, stable_dt_tc = 0.0;
+};
+StabilityBound stability_bound(const Simulation& sim) {
+  StabilityBound b;
+  b.hf = measure::highest_contact_frequency(sim);
+  const double t_c = sim.base_constants().t_c;
+  b.omega_tc = b.hf.omega_rad_s * t_c;
+  if (b.hf.omega_rad_s > 0) b.stable_dt_tc = measure::verlet_stable_dt(b.hf.omega_rad_s) / t_c;
+  return b;
+}
+
+// A stretch at or above the bound: its highest mode grows by a factor > 1 per step, and the
+// run blows up or, where the clamps catch the mode first, gives a wrong strength (docs/
+// results.md, "Where is the stretch's time step stable?": the bound told which of 179 runs
+// would fail). Refused before any step.
+void refuse_unstable_stretch(const StabilityBound& b, double dt_tc, bool own_dt, const std::string& config_path,
+                             const std::string& hint = "") {
+  if (b.stable_dt_tc <= 0 || dt_tc < b.stable_dt_tc) return;
+  char buf[640];
+  std::snprintf(buf, sizeof buf,
+                ": %s dt_tc = %g is at or above the largest stable time step of this aggregate's contacts, %.4g t_c "
+                "(their highest frequency omega_max t_c = %.4g; velocity Verlet needs omega_max dt < 2): the stretch "
+                "would blow up. Use a dt_tc below %.4g (docs/physics.md, \"Time step\")",
+                own_dt ? "[stretch]" : "[integrator]", dt_tc, b.stable_dt_tc, b.omega_tc, b.stable_dt_tc);
+  throw InputError(config_path + buf + hint);
+}
+
 }  // namespace
 
 int run_config_file(const std::string& config_path, const std::string& out_dir, bool overwrite, bool resume) {
@@ -263,6 +295,10 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
                     cfg.stretch->boundary_speed_m_s, cs, phi, 0.3 * cs);
       throw InputError(config_path + buf);
     }
+    // A stretch of the input state itself: its time step is checked before anything is written.
+    if (!cfg.compress)
+      refuse_unstable_stretch(stability_bound(sim), cfg.stretch->dt_tc > 0 ? cfg.stretch->dt_tc : cfg.dt_tc,
+                              cfg.stretch->dt_tc > 0, config_path);
   }
 
   fs::create_directories(out);
@@ -461,6 +497,18 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       if (!snaps.empty()) sc["snapshots"] = snaps;
       std::cout << "compress: phi = " << r.filling_factor << " after " << r.relax_steps << " + " << r.compress_steps << " + " << r.settle_steps
                 << " steps, coordination " << sc["coordination"].get<double>() << ", " << wall << " s\n";
+      // The compressed state's stability bound (measure/vibration.hpp): what a stretch of it may
+      // use, and whether this compression's own step was below it at the end, where the
+      // aggregate is stiffest.
+      const StabilityBound compressed_bound = stability_bound(sim);
+      if (compressed_bound.stable_dt_tc > 0) {
+        const double stable_dt_tc = compressed_bound.stable_dt_tc;
+        sc["stable_dt_tc"] = stable_dt_tc;
+        std::cout << "compress: the compressed state's contacts are stable below dt = " << stable_dt_tc << " t_c\n";
+        if (sim.settings().dt_over_tc >= stable_dt_tc)
+          std::cout << "compress: warning: [integrator] dt_tc = " << sim.settings().dt_over_tc
+                    << " is at or above that bound: the compression's end was integrated unstably; lower dt_tc\n";
+      }
       if (!r.reached_target) std::cout << "compress: warning: stopped at max_steps before the target filling factor\n";
     }
     if (cfg.stretch && !skip_stage("stretch")) {
@@ -474,6 +522,18 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       std::cout << ", windows of ";
       if (sc.average_strain > 0) std::cout << sc.average_strain << " of strain\n";
       else std::cout << sc.average_steps << " steps\n";
+      // The bound at the start, where the stretch's state is stiffest (it loses overlap, and
+      // it gains few contacts: the bound at the end is in the summary too).
+      const StabilityBound bound = stability_bound(sim);
+      std::cout << "stretch: highest contact frequency omega t_c = " << bound.omega_tc
+                << ": stable below dt = " << bound.stable_dt_tc << " t_c (" << bound.hf.iterations << " Lanczos steps)\n";
+      refuse_unstable_stretch(bound, sim.dt() / sim.base_constants().t_c, sc.dt_tc > 0, config_path,
+                              cfg.compress ? "; the compressed state is in " + (out / "compressed.state").string() +
+                                                 ", to stretch with [particles] state = \"...\""
+                                           : std::string());
+      if (sim.dt() / sim.base_constants().t_c > 0.9 * bound.stable_dt_tc)
+        std::cout << "stretch: warning: dt is within 10% of the stability bound, which contacts formed on the way "
+                     "can lower (by up to 8% at phi_init = 0.1, results/stable_dt_check_N1024)\n";
       TableWriter table = open_stage_table("stress.csv", {"step", "time_s", "Lx_m", "phi", "Px_Pa", "diss_normal_J",
                                                           "diss_sliding_J", "diss_rolling_J", "diss_twisting_J",
                                                           "diss_damping_J", "contacts"}, ',');
@@ -498,6 +558,8 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       table.close();
       stage_table = nullptr;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+      // The bound again at the end: contacts that formed on the way may have lowered it.
+      const StabilityBound bound_final = stability_bound(sim);
       summary["tensile_strength_Pa"] = r.tensile_strength_Pa;
       summary["phi_init"] = r.phi_init;
       summary["phi_at_max"] = r.phi_at_max;
@@ -506,7 +568,9 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
                             {"window_at_max", r.window_at_max},
                             {"maximum_may_be_unresolved", maximum_may_be_unresolved(r)},
                             {"strain_at_max", r.strain_at_max}, {"window_strain", r.window_strain},
-                            {"dt_s", sim.dt()}, {"wall_time_s", wall}};
+                            {"dt_s", sim.dt()}, {"omega_max_tc", bound.omega_tc},
+                            {"stable_dt_tc", bound.stable_dt_tc}, {"stable_dt_tc_final", bound_final.stable_dt_tc},
+                            {"wall_time_s", wall}};
       if (sc.average_strain > 0) summary["stretch"]["average_strain"] = sc.average_strain;
       std::cout << "stretch: tensile strength " << r.tensile_strength_Pa << " Pa at phi = " << r.phi_at_max
                 << " (phi_init = " << r.phi_init << "), " << r.steps << " steps, " << wall << " s; stopped: "
