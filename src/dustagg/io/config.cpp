@@ -244,10 +244,18 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     sc.stop_stress_fraction = st.number("stop_stress_fraction", sc.stop_stress_fraction, 0, 1, "");
     sc.stop_windows_below = st.integer("stop_windows_below", sc.stop_windows_below, 1, 1ull << 30);
     sc.max_steps = st.integer("max_steps", sc.max_steps, 1, 1ull << 50);
+    // A window counts toward the strength once it holds half its steps (stretch.cpp): fewer
+    // steps than that would end the stretch with no strength at all.
+    if (sc.average_strain == 0 && 2 * sc.max_steps < sc.average_steps)
+      throw st.error(*root["stretch"]["max_steps"].node(), "max_steps",
+                     "= " + std::to_string(sc.max_steps) + " ends the stretch before half of its first window (average_steps = " +
+                         std::to_string(sc.average_steps) + "): no window would count toward the strength");
     sc.snapshot_phi = st.filling_factors("snapshot_phi", 0, 1);
-    // A slow stretch tolerates more than a collision. At phi_init = 0.1, 0.4 t_c gives the
-    // strength of 0.2 t_c to 0.5% and 0.5 t_c to 2%, and 0.6 t_c is unstable (a spin mode,
-    // not the normal oscillation): docs/results.md, "How large may the stretch's time step be?".
+    // A slow stretch tolerates more than a collision. At phi_init = 0.1, 0.3 and 0.5, 0.4 t_c
+    // gives the strength of 0.1-0.2 t_c to 0.5-1% (docs/results.md, "How large may the
+    // stretch's time step be?" and "Where is the stretch's time step stable?"). Above 0.5 no
+    // aggregate checked is stable; below it, cmd_run.cpp refuses a dt at or above the
+    // aggregate's own bound 2/omega_max (0.47-0.59 t_c for those checked).
     sc.dt_tc = st.number("dt_tc", sc.dt_tc, 0, 0.5, "t_c: the stretch's own time step", true);
     st.reject_unknown();
     c.stretch = sc;

@@ -30,7 +30,9 @@ struct StretchConfig {
   // If > 0, the stretch's own time step in units of t_c, in place of [integrator] dt_tc (which
   // the compression before it and any stage after it keep). At phi_init = 0.1 a stretch at 0.2
   // to 0.4 t_c gives the strength of one at 0.1 t_c to about 2% in a half to a quarter of the
-  // steps, and 0.6 t_c is unstable (docs/results.md); average_steps counts steps of this dt.
+  // steps (also at 0.3 and 0.5), and a dt at or above the aggregate's stability bound
+  // 2/omega_max (measure/vibration.hpp, 0.47-0.59 t_c) blows up (docs/results.md);
+  // average_steps counts steps of this dt.
   double dt_tc = 0.0;
 };
 
