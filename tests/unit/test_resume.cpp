@@ -112,6 +112,13 @@ TEST(Resume, KilledAtRandomStepsAndResumedEqualsTheUninterruptedRun) {
   }
   ASSERT_EQ(run_killed_at(d, 0, true), 0) << slurp(d / "log.txt");
   expect_same_outputs(ref / "out", d / "out");
+  // The summary's stability bounds are those of the stretch's start and end also where the
+  // stretch was continued from checkpoints (which keep the start's).
+  const auto resumed = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
+  for (const char* k : {"omega_max_tc", "stable_dt_tc", "stable_dt_tc_final"}) {
+    EXPECT_GT(summary["stretch"][k].get<double>(), 0.0) << k;
+    EXPECT_EQ(resumed["stretch"][k].get<double>(), summary["stretch"][k].get<double>()) << k;
+  }
   EXPECT_TRUE(dustagg::checkpoint_files((d / "out").string()).empty()) << "a finished run keeps no checkpoints";
   EXPECT_NE(slurp(d / "log.txt").find("resume: continuing the compress stage"), std::string::npos);
   // The last kill falls in the dynamics. It resumes there if a checkpoint (every 777 steps) came

@@ -199,7 +199,7 @@ StabilityBound stability_bound(const Simulation& sim) {
   b.hf = measure::highest_contact_frequency(sim);
   const double t_c = sim.base_constants().t_c;
   b.omega_tc = b.hf.omega_rad_s * t_c;
-  if (b.hf.omega_rad_s > 0) b.stable_dt_tc = measure::verlet_stable_dt(b.hf.omega_rad_s) / t_c;
+  if (b.hf.omega_rad_s > 0) b.stable_dt_tc = measure::verlet_stable_dt(b.omega_tc);  // in units of t_c
   return b;
 }
 
@@ -522,11 +522,14 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       std::cout << ", windows of ";
       if (sc.average_strain > 0) std::cout << sc.average_strain << " of strain\n";
       else std::cout << sc.average_steps << " steps\n";
-      // The bound at the start, where the stretch's state is stiffest (it loses overlap, and
-      // it gains few contacts: the bound at the end is in the summary too).
+      // The bound at the start (the bound at the end is in the summary too: contacts formed on
+      // the way may lower it). Continued from a checkpoint, the stretch checks the state it
+      // continues from, and keeps its start's bound for the summary.
       const StabilityBound bound = stability_bound(sim);
       std::cout << "stretch: highest contact frequency omega t_c = " << bound.omega_tc
                 << ": stable below dt = " << bound.stable_dt_tc << " t_c (" << bound.hf.iterations << " Lanczos steps)\n";
+      if (!stretch_progress.begun || stretch_progress.omega_max_tc_at_start == 0.0)
+        stretch_progress.omega_max_tc_at_start = bound.omega_tc;
       refuse_unstable_stretch(bound, sim.dt() / sim.base_constants().t_c, sc.dt_tc > 0, config_path,
                               cfg.compress ? "; the compressed state is in " + (out / "compressed.state").string() +
                                                  ", to stretch with [particles] state = \"...\""
@@ -568,8 +571,10 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
                             {"window_at_max", r.window_at_max},
                             {"maximum_may_be_unresolved", maximum_may_be_unresolved(r)},
                             {"strain_at_max", r.strain_at_max}, {"window_strain", r.window_strain},
-                            {"dt_s", sim.dt()}, {"omega_max_tc", bound.omega_tc},
-                            {"stable_dt_tc", bound.stable_dt_tc}, {"stable_dt_tc_final", bound_final.stable_dt_tc},
+                            {"dt_s", sim.dt()}, {"omega_max_tc", stretch_progress.omega_max_tc_at_start},
+                            {"stable_dt_tc", stretch_progress.omega_max_tc_at_start > 0
+                                                 ? measure::verlet_stable_dt(stretch_progress.omega_max_tc_at_start) : 0.0},
+                            {"stable_dt_tc_final", bound_final.stable_dt_tc},
                             {"wall_time_s", wall}};
       if (sc.average_strain > 0) summary["stretch"]["average_strain"] = sc.average_strain;
       std::cout << "stretch: tensile strength " << r.tensile_strength_Pa << " Pa at phi = " << r.phi_at_max

@@ -89,7 +89,8 @@ json stretch_json(const StretchProgress& p) {
           {"windows_below", p.windows_below},
           {"px_sum", hx(p.px_sum)},
           {"px_count", p.px_count},
-          {"window_steps", p.window_steps}};
+          {"window_steps", p.window_steps},
+          {"omega_max_tc_at_start", hx(p.omega_max_tc_at_start)}};
 }
 StretchProgress stretch_from(const json& j) {
   StretchProgress p;
@@ -109,6 +110,7 @@ StretchProgress stretch_from(const json& j) {
   p.px_sum = unhx(j.at("px_sum"));
   p.px_count = j.at("px_count").get<std::uint64_t>();
   p.window_steps = j.value("window_steps", std::uint64_t{0});  // absent before session 6
+  if (j.contains("omega_max_tc_at_start")) p.omega_max_tc_at_start = unhx(j.at("omega_max_tc_at_start"));  // session 17
   return p;
 }
 

@@ -99,6 +99,9 @@ struct StretchProgress {
   double px_sum = 0.0;           // the window in progress
   std::uint64_t px_count = 0;
   std::uint64_t window_steps = 0;  // fixed at the start (0 in checkpoints before session 6)
+  // The highest contact frequency of the start state, in 1/t_c, whose 2/omega is the stretch's
+  // stability bound (set by the caller; 0 in checkpoints before session 17).
+  double omega_max_tc_at_start = 0.0;
 };
 
 // Warns (through `warn`) when v_b is not well below c_s,eff at the current phi. `after_step`
