@@ -201,6 +201,27 @@ TEST(Cli, StretchAboveTheStabilityBoundIsRefusedAfterTheCompression) {
   EXPECT_GT(summary["stretch"]["stable_dt_tc_final"].get<double>(), 0.0);
 }
 
+// `dustagg info --state` describes a state file: its contacts and their stability bound, the
+// one a stretch of it is checked against.
+TEST(Cli, InfoStateGivesTheContactsAndTheStabilityBound) {
+  const fs::path d = fresh_dir("info_state");
+  write(d / "cubo.xyz", cuboctahedron_xyz());
+  write(d / "run.toml", "[particles]\nfile = \"cubo.xyz\"\n[dynamics]\nsteps = 10\n");
+  ASSERT_EQ(run_cli("run " + (d / "run.toml").string() + " -o " + (d / "out").string(), d).code, 0);
+  const Result r = run_cli("info --state " + (d / "out" / "final.state").string() + " --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["N"].get<int>(), 13);
+  EXPECT_EQ(j["contacts"].get<int>(), 36);  // 12 from the centre, 24 along the shell's edges
+  EXPECT_NEAR(j["stable_dt_tc"].get<double>(), 0.4558, 1e-4);
+  EXPECT_NEAR(j["omega_max_tc"].get<double>() * j["stable_dt_tc"].get<double>(), 2.0, 1e-12);
+  const Result text = run_cli("info --state " + (d / "out" / "final.state").string(), d);
+  EXPECT_NE(text.out.find("stable below dt = 0.4558 t_c"), std::string::npos) << text.out;
+  const Result missing = run_cli("info --state " + (d / "nothere.state").string(), d);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("cannot open state file"), std::string::npos) << missing.err;
+}
+
 // The energy guard trips when the balance drifts past [integrator] max_energy_drift; set
 // absurdly tight here, the ordinary integration error of a ringing pair exceeds it.
 TEST(Cli, EnergyDriftStopsWithTheLastGoodState) {

@@ -1,4 +1,5 @@
-// `dustagg info`: the material inputs and every derived constant, with units.
+// `dustagg info`: the material inputs and every derived constant, with units; with --state,
+// also a saved state's contacts and the largest time step they integrate stably.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,6 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "dustagg/app/commands.hpp"
+#include "dustagg/engine/simulation.hpp"
+#include "dustagg/io/state_file.hpp"
+#include "dustagg/measure/vibration.hpp"
 #include "dustagg/physics/contact_law.hpp"
 
 namespace dustagg::app {
@@ -19,7 +23,42 @@ struct InfoOptions {
   double phi = 0.1;
   double dt_tc = 0.1;
   bool json = false;
+  std::string state;  // a state file to describe, or empty
 };
+
+// A saved state's size, filling factor and contacts, and its stability bound: the largest time
+// step velocity Verlet integrates stably on its contacts (measure/vibration.hpp), which is what
+// a stretch of it may use at most.
+void print_state_info(const std::string& path, const physics::MaterialInputs& m, physics::TwistingModulus twisting,
+                      bool json) {
+  SimulationSettings settings;
+  settings.material = m;
+  settings.twisting = twisting;
+  const Simulation sim(read_state_file(path), settings);
+  const measure::HighestFrequency hf = measure::highest_contact_frequency(sim);
+  const double t_c = sim.base_constants().t_c;
+  const double n = static_cast<double>(sim.particles().size());
+  const double coordination = 2.0 * static_cast<double>(sim.contact_count()) / n;
+  const double stable_dt_tc = hf.omega_rad_s > 0 ? measure::verlet_stable_dt(hf.omega_rad_s * t_c) : 0.0;
+  if (json) {
+    nlohmann::ordered_json j{{"state", path},
+                             {"N", sim.particles().size()},
+                             {"filling_factor", sim.filling_factor()},
+                             {"contacts", sim.contact_count()},
+                             {"coordination", coordination},
+                             {"omega_max_tc", hf.omega_rad_s * t_c},
+                             {"stable_dt_tc", stable_dt_tc}};
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("state %s\n  N %zu, phi %.5g, %zu contacts (coordination %.4g)\n", path.c_str(), sim.particles().size(),
+              sim.filling_factor(), sim.contact_count(), coordination);
+  if (hf.omega_rad_s > 0)
+    std::printf("  highest contact frequency omega_max t_c = %.4g: stable below dt = %.4g t_c\n", hf.omega_rad_s * t_c,
+                stable_dt_tc);
+  else
+    std::printf("  no contacts: no stability bound from them\n");
+}
 
 }  // namespace
 
@@ -92,7 +131,13 @@ void register_info(CLI::App& app) {
       ->check(CLI::Range(1e-6, 0.74))->capture_default_str();
   cmd->add_option("--dt-tc", opts->dt_tc, "time step in units of t_c")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--json", opts->json, "print one JSON object (SI)");
+  cmd->add_option("--state", opts->state,
+                  "instead: a state file's contacts and the largest stable time step of them (the material as given)");
   cmd->callback([opts] {
+    if (!opts->state.empty()) {
+      print_state_info(opts->state, opts->material.resolve(), opts->material.twisting_modulus(), opts->json);
+      return;
+    }
     print_material_info(opts->material.resolve(), opts->material.twisting_modulus(), opts->phi,
                         opts->dt_tc, opts->json);
   });
