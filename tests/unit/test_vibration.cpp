@@ -195,3 +195,37 @@ TEST(Vibration, TheEngineIsStableBelowTwoOverOmegaAndNotAbove) {
   EXPECT_GT(unstable, 1e6);
   EXPECT_GT(loss_unstable, 0.0);
 }
+
+// The same for a cluster of twelve, jostled at random (every mode excited, the highest among
+// them; its bound is 0.670 t_c): bounded at 0.98 x its 2/omega_max, growing until the springs
+// slip at 1.02 x. (Probed further: bounded at 0.995 and 1.0 x, growing at 1.005 x.)
+TEST(Vibration, AJostledClusterIsStableBelowItsBoundAndNotAbove) {
+  const physics::PairConstants pc = fixtures::jostled_cluster(12, 0.0, 0.0, 0.0).base_constants();
+  const double omega = measure::highest_contact_frequency(fixtures::jostled_cluster(12, 0.0, 0.0, 0.0)).omega_rad_s;
+  const double bound_tc = measure::verlet_stable_dt(omega) / pc.t_c;
+  auto growth = [&](double dt_fraction, int steps, double& slip_loss) {
+    // Displacements of ~1e-13 m and angles of ~1e-6 rad: far inside the linear springs.
+    Simulation sim = fixtures::jostled_cluster(12, 2e-3, 2e4, 0.0);
+    sim.set_dt_over_tc(dt_fraction * bound_tc);
+    const double ke0 = sim.kinetic_energy();
+    double ke_max = ke0;
+    try {
+      for (int s = 0; s < steps; ++s) {
+        sim.step();
+        ke_max = std::max(ke_max, sim.kinetic_energy());
+      }
+    } catch (const NumericalFault&) {
+      ke_max = INFINITY;
+    }
+    const EnergyLedger& l = sim.ledger();
+    slip_loss = l.sliding + l.rolling + l.twisting;
+    return ke_max / ke0;
+  };
+  double loss_stable = 0, loss_unstable = 0;
+  const double stable = growth(0.98, 5000, loss_stable);
+  const double unstable = growth(1.02, 1000, loss_unstable);
+  EXPECT_LT(stable, 100.0);  // it never exceeds the start's kinetic energy
+  EXPECT_EQ(loss_stable, 0.0);
+  EXPECT_GT(unstable, 1e3);  // 1.3e4, where the clamps stop the growth
+  EXPECT_GT(loss_unstable, 0.0);
+}
