@@ -159,6 +159,7 @@ TEST(Config, EveryExampleValidates) {
   for (const char* name : {"sweep_fast_compression_dt0.1_N1024.toml", "sweep_fast_compression_dt0.2_N1024.toml"})
     EXPECT_EQ(plan_sweep(dir + "/" + name).runs.size(), 30u) << name;
   EXPECT_EQ(plan_sweep(dir + "/sweep_fast_protocol_N4096.toml").runs.size(), 5u);
+  EXPECT_EQ(plan_sweep(dir + "/sweep_fast_compression_dt0.3_N1024.toml").runs.size(), 10u);
   const SweepPlan shared = plan_sweep(dir + "/sweep_phi_N4096.toml");
   EXPECT_EQ(shared.compressions.size(), 5u);  // one per seed
   EXPECT_EQ(shared.runs.size(), 25u);
