@@ -10,7 +10,8 @@ difference, and the ratio of the summed compression steps (what the protocol sav
   /usr/bin/python3 python/compare_protocols.py [REF=PATTERN LABEL=PATTERN ...] [--seeds 11 12 ...] \
       [--smooth 10] [--phi 0.03 0.05 0.07 0.09]
 
-The first LABEL=PATTERN is the reference. A PATTERN names a run folder (summary.json,
+The first LABEL=PATTERN is the reference. PATTERN may list alternatives, PAT1|PAT2: a seed
+takes the first that holds a summary.json (a reference kept in two places). A PATTERN names a run folder (summary.json,
 stress.csv, compress.tsv; a run stretched from a snapshot of another run's compression has
 no compress.tsv, and then its thermo.tsv gives the coordination) with {seed} in place of the seed, e.g.
 "floor=results/fast_compression_N1024/dt0.1/p1_s{seed}". Seeds missing from any protocol
@@ -87,12 +88,17 @@ def main():
     if seeds is not None:
         args.seeds = seeds
     protocols = [p.split("=", 1) for p in (args.protocols or FAST_COMPRESSION)]
-    if any(len(p) != 2 or "{seed}" not in p[1] for p in protocols):
-        raise SystemExit("each protocol is LABEL=PATTERN with {seed} in the pattern")
+    if any(len(p) != 2 or any("{seed}" not in alt for alt in p[1].split("|")) for p in protocols):
+        raise SystemExit("each protocol is LABEL=PATTERN with {seed} in the pattern (or in each of PATTERN|PATTERN...)")
+
+    def folder_of(pattern, seed):
+        """The first of the |-separated alternatives that holds a summary.json (or the first)."""
+        options = [alt.format(seed=seed) for alt in pattern.split("|")]
+        return next((f for f in options if os.path.exists(os.path.join(f, "summary.json"))), options[0])
 
     data = {}  # seed -> label -> numbers
     for seed in args.seeds:
-        folders = {lab: pat.format(seed=seed) for lab, pat in protocols}
+        folders = {lab: folder_of(pat, seed) for lab, pat in protocols}
         if all(os.path.exists(os.path.join(f, "summary.json")) for f in folders.values()):
             data[seed] = {lab: run_numbers(f, args.smooth, args.phi) for lab, f in folders.items()}
     if len(data) < 2:
