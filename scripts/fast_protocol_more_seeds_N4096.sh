@@ -7,11 +7,12 @@
 # compression's settled snapshot at 0.1 did on its way to 0.5), and the fast protocol
 # (examples/sweep_fast_protocol_N4096.toml) on the same seeds. Both sweeps keep their finished
 # runs, so the script resumes where it was stopped. Results copied to
-# results/fast_protocol_N4096/ (ref_s<seed>: the reference; p0_s<seed>: the fast protocol);
+# results/fast_protocol_N4096/ (ref_s<seed>: the reference, with its compression's files in
+# ref_s<seed>/compression; p0_s<seed>: the fast protocol);
 # the comparison of every seed kept so far ends the script.
 #   Usage: scripts/fast_protocol_more_seeds_N4096.sh [SEEDS="6 7"] [JOBS=2]
-# A reference run is about 6.4M steps at N = 4096 (4.2M of compression), the fast one 0.9M:
-# about 40 min of one core per seed on a fast day of this VM.
+# A reference run is about 4M steps at N = 4096 (1.7-2.0M of compression for seeds 6 and 7),
+# the fast one 0.9M: seeds 6 and 7 took 22 min on two cores on a fast day of this VM.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SEEDS=${1:-"6 7"}; JOBS=${2:-2}
@@ -36,6 +37,9 @@ for seed in $SEEDS; do
     cp "$OUT/$1"/{summary.json,stress.csv,thermo.tsv,config.toml} "$KEEP/$2/"
     [ -f "$OUT/$1/compress.tsv" ] && cp "$OUT/$1/compress.tsv" "$KEEP/$2/"
   done
+  # The reference's compression is shared (a folder of its own): its table and summary too.
+  mkdir -p "$KEEP/ref_s$seed/compression"
+  cp "$OUT"/ref/compressions/c*_s"$seed"/{compress.tsv,summary.json,config.toml} "$KEEP/ref_s$seed/compression/"
 done
 /usr/bin/python3 python/compare_protocols.py --seeds 1 2 3 4 5 $SEEDS \
   "ref=results/fig5_N4096/runs/p1_s{seed}|$KEEP/ref_s{seed}" "fast=$KEEP/p0_s{seed}"
