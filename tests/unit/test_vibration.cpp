@@ -59,6 +59,22 @@ double jacobi_largest_eigenvalue(std::vector<std::vector<double>> a) {
   return top;
 }
 
+// Steps `sim` and returns the largest kinetic energy it reaches over its first one (infinite
+// where the displacement guard found the state blown up).
+double kinetic_energy_growth(Simulation& sim, int steps) {
+  const double ke0 = sim.kinetic_energy();
+  double ke_max = ke0;
+  try {
+    for (int s = 0; s < steps; ++s) {
+      sim.step();
+      ke_max = std::max(ke_max, sim.kinetic_energy());
+    }
+  } catch (const NumericalFault&) {
+    return INFINITY;
+  }
+  return ke_max / ke0;
+}
+
 }  // namespace
 
 TEST(Vibration, DimerHasTheClosedFormHighestFrequency) {
@@ -174,18 +190,9 @@ TEST(Vibration, TheEngineIsStableBelowTwoOverOmegaAndNotAbove) {
     p.v[1] = (-eps * f / m) * t;
     p.omega[0] = p.omega[1] = (eps * r / I) * axis;
     sim.refresh();
-    const double ke0 = sim.kinetic_energy();
-    double ke_max = ke0;
-    try {
-      for (int s = 0; s < steps; ++s) {
-        sim.step();
-        ke_max = std::max(ke_max, sim.kinetic_energy());
-      }
-    } catch (const NumericalFault&) {
-      ke_max = INFINITY;
-    }
+    const double growth = kinetic_energy_growth(sim, steps);
     sliding_loss = sim.ledger().sliding;
-    return ke_max / ke0;
+    return growth;
   };
   double loss_stable = 0, loss_unstable = 0;
   const double stable = kinetic_growth(0.99, 3000, loss_stable);
@@ -207,19 +214,10 @@ TEST(Vibration, AJostledClusterIsStableBelowItsBoundAndNotAbove) {
     // Displacements of ~1e-13 m and angles of ~1e-6 rad: far inside the linear springs.
     Simulation sim = fixtures::jostled_cluster(12, 2e-3, 2e4, 0.0);
     sim.set_dt_over_tc(dt_fraction * bound_tc);
-    const double ke0 = sim.kinetic_energy();
-    double ke_max = ke0;
-    try {
-      for (int s = 0; s < steps; ++s) {
-        sim.step();
-        ke_max = std::max(ke_max, sim.kinetic_energy());
-      }
-    } catch (const NumericalFault&) {
-      ke_max = INFINITY;
-    }
+    const double g = kinetic_energy_growth(sim, steps);
     const EnergyLedger& l = sim.ledger();
     slip_loss = l.sliding + l.rolling + l.twisting;
-    return ke_max / ke0;
+    return g;
   };
   double loss_stable = 0, loss_unstable = 0;
   const double stable = growth(0.98, 5000, loss_stable);
