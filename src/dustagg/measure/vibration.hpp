@@ -13,13 +13,13 @@
 //              makes a rigid rotation of the pair slip-free);
 //   rolling    k_r on R (theta_i - theta_j) x n;
 //   twisting   k_t on n.(theta_i - theta_j).
-// With K their stiffness matrix and M the masses and moments of
-// inertia, the angular frequencies are the square roots of the eigenvalues of M^-1/2 K M^-1/2.
-// Velocity Verlet integrates x'' = -omega^2 x stably iff omega dt < 2, so the largest stable
-// step is 2/omega_max. For identical monomers the sliding spring alone gives a dimer
-// omega^2 = 7 k_s/m (2/m from the translations, 5/m from the two rotations), the highest mode
-// of a dimer; a monomer with more contacts vibrates faster, which is why the bound falls as
-// an aggregate is compressed.
+// With K their stiffness matrix and M the masses and moments of inertia, the angular
+// frequencies are the square roots of the eigenvalues of M^-1/2 K M^-1/2. Velocity Verlet
+// integrates x'' = -omega^2 x stably iff omega dt < 2, so the largest stable step is
+// 2/omega_max. For identical monomers the sliding spring alone gives a dimer's highest mode,
+// omega^2 = k_s (2 f^2 + 5)/m (2 f^2/m from the translations, 5/m from the two rotations);
+// a monomer with more contacts vibrates faster, which is why the bound falls (slowly) as an
+// aggregate is compressed.
 #pragma once
 
 #include <cstdint>
