@@ -41,5 +41,6 @@ for seed in $SEEDS; do
   mkdir -p "$KEEP/ref_s$seed/compression"
   cp "$OUT"/ref/compressions/c*_s"$seed"/{compress.tsv,summary.json,config.toml} "$KEEP/ref_s$seed/compression/"
 done
-/usr/bin/python3 python/compare_protocols.py --seeds 1 2 3 4 5 $SEEDS \
+kept=$(ls -d "$KEEP"/p0_s* | sed 's|.*p0_s||' | sort -n | tr '\n' ' ')
+/usr/bin/python3 python/compare_protocols.py --seeds $kept \
   "ref=results/fig5_N4096/runs/p1_s{seed}|$KEEP/ref_s{seed}" "fast=$KEEP/p0_s{seed}"
