@@ -35,27 +35,25 @@ void print_state_info(const std::string& path, const physics::MaterialInputs& m,
   settings.material = m;
   settings.twisting = twisting;
   const Simulation sim(read_state_file(path), settings);
-  const measure::HighestFrequency hf = measure::highest_contact_frequency(sim);
-  const double t_c = sim.base_constants().t_c;
+  const measure::StabilityBound bound = measure::stability_bound(sim);
   const double n = static_cast<double>(sim.particles().size());
   const double coordination = 2.0 * static_cast<double>(sim.contact_count()) / n;
-  const double stable_dt_tc = hf.omega_rad_s > 0 ? measure::verlet_stable_dt(hf.omega_rad_s * t_c) : 0.0;
   if (json) {
     nlohmann::ordered_json j{{"state", path},
                              {"N", sim.particles().size()},
                              {"filling_factor", sim.filling_factor()},
                              {"contacts", sim.contact_count()},
                              {"coordination", coordination},
-                             {"omega_max_tc", hf.omega_rad_s * t_c},
-                             {"stable_dt_tc", stable_dt_tc}};
+                             {"omega_max_tc", bound.omega_tc},
+                             {"stable_dt_tc", bound.stable_dt_tc}};
     std::cout << j.dump(2) << "\n";
     return;
   }
   std::printf("state %s\n  N %zu, phi %.5g, %zu contacts (coordination %.4g)\n", path.c_str(), sim.particles().size(),
               sim.filling_factor(), sim.contact_count(), coordination);
-  if (hf.omega_rad_s > 0)
-    std::printf("  highest contact frequency omega_max t_c = %.4g: stable below dt = %.4g t_c\n", hf.omega_rad_s * t_c,
-                stable_dt_tc);
+  if (bound.stable_dt_tc > 0)
+    std::printf("  highest contact frequency omega_max t_c = %.4g: stable below dt = %.4g t_c\n", bound.omega_tc,
+                bound.stable_dt_tc);
   else
     std::printf("  no contacts: no stability bound from them\n");
 }

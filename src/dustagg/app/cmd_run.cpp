@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
@@ -188,20 +189,8 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
-// The largest time step, in t_c, that velocity Verlet integrates stably on the contacts of
-// `sim` (measure/vibration.hpp; 0 where it has none), with the highest frequency it comes from.
-struct StabilityBound {
-  measure::HighestFrequency hf;
-  double omega_tc = 0.0, stable_dt_tc = 0.0;
-};
-StabilityBound stability_bound(const Simulation& sim) {
-  StabilityBound b;
-  b.hf = measure::highest_contact_frequency(sim);
-  const double t_c = sim.base_constants().t_c;
-  b.omega_tc = b.hf.omega_rad_s * t_c;
-  if (b.hf.omega_rad_s > 0) b.stable_dt_tc = measure::verlet_stable_dt(b.omega_tc);  // in units of t_c
-  return b;
-}
+using measure::stability_bound;
+using measure::StabilityBound;
 
 // A stretch at or above the bound: its highest mode grows by a factor > 1 per step, and the
 // run blows up or, where the clamps catch the mode first, gives a wrong strength (docs/
@@ -283,6 +272,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
     sim_ptr = std::make_unique<Simulation>(std::move(particles), PeriodicBox(start.box), settings);
   }
   Simulation& sim = *sim_ptr;
+  std::optional<StabilityBound> input_bound;  // the input state's, when the stretch starts from it
   if (cfg.stretch && !ckpt) {
     // The stretch starts at the compression's target or at the file's filling factor.
     const double phi = cfg.compress ? cfg.compress->target_filling_factor : sim.filling_factor();
@@ -295,10 +285,13 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
                     cfg.stretch->boundary_speed_m_s, cs, phi, 0.3 * cs);
       throw InputError(config_path + buf);
     }
-    // A stretch of the input state itself: its time step is checked before anything is written.
-    if (!cfg.compress)
-      refuse_unstable_stretch(stability_bound(sim), cfg.stretch->dt_tc > 0 ? cfg.stretch->dt_tc : cfg.dt_tc,
+    // A stretch of the input state itself: its time step is checked before anything is written
+    // (and the stretch, which starts from this very state, takes the bound found here).
+    if (!cfg.compress) {
+      input_bound = stability_bound(sim);
+      refuse_unstable_stretch(*input_bound, cfg.stretch->dt_tc > 0 ? cfg.stretch->dt_tc : cfg.dt_tc,
                               cfg.stretch->dt_tc > 0, config_path);
+    }
   }
 
   fs::create_directories(out);
@@ -525,7 +518,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       // The bound at the start (the bound at the end is in the summary too: contacts formed on
       // the way may lower it). Continued from a checkpoint, the stretch checks the state it
       // continues from, and keeps its start's bound for the summary.
-      const StabilityBound bound = stability_bound(sim);
+      const StabilityBound bound = input_bound ? *input_bound : stability_bound(sim);
       std::cout << "stretch: highest contact frequency omega t_c = " << bound.omega_tc
                 << ": stable below dt = " << bound.stable_dt_tc << " t_c (" << bound.hf.iterations << " Lanczos steps)\n";
       if (!stretch_progress.begun || stretch_progress.omega_max_tc_at_start == 0.0)

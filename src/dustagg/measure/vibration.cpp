@@ -173,4 +173,12 @@ HighestFrequency highest_contact_frequency(const Simulation& sim) {
   return highest_frequency(linearised_contacts(sim), p.mass, p.inertia);
 }
 
+StabilityBound stability_bound(const Simulation& sim) {
+  StabilityBound b;
+  b.hf = highest_contact_frequency(sim);
+  b.omega_tc = b.hf.omega_rad_s * sim.base_constants().t_c;
+  if (b.hf.omega_rad_s > 0) b.stable_dt_tc = verlet_stable_dt(b.omega_tc);
+  return b;
+}
+
 }  // namespace dustagg::measure

@@ -69,7 +69,18 @@ HighestFrequency highest_frequency(const std::vector<LinearContact>& contacts, c
 // The same for the bonded contacts of a simulation (0 rad/s when it has none).
 HighestFrequency highest_contact_frequency(const Simulation& sim);
 
-// The largest time step velocity Verlet integrates stably at this frequency [s].
+// The largest time step velocity Verlet integrates stably at this frequency [s] (or, given
+// omega in units of 1/t_c, in units of t_c).
 inline double verlet_stable_dt(double omega_rad_s) { return 2.0 / omega_rad_s; }
+
+// The bound of a simulation's contacts in units of its base material's t_c: omega_max t_c and
+// 2/(omega_max t_c), both 0 where it has no contacts. What `dustagg run` checks a stretch
+// against and `dustagg info --state` prints.
+struct StabilityBound {
+  HighestFrequency hf;
+  double omega_tc = 0.0;
+  double stable_dt_tc = 0.0;
+};
+StabilityBound stability_bound(const Simulation& sim);
 
 }  // namespace dustagg::measure
