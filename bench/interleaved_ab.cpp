@@ -9,7 +9,7 @@
 //   build/bench/dustagg_ab N VARIANT [TURNS=400] [STEPS_PER_TURN=20]
 //
 // VARIANT (A against B): "none" (the same settings twice: the method's own bias), "threads"
-// (1 thread against 2), "batch" (batch_contact_pass off against on), "prefetch" (the second
+// (1 thread against 2), "balance" (2 threads, the even split against the balancer's), "batch" (batch_contact_pass off against on), "prefetch" (the second
 // monomers' prefetch never against always; the other variants use the default). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
 // both speeds, the speed ratio B/A (the geometric mean of the two copies' medians of the
@@ -38,7 +38,12 @@ struct Variant {
   int threads = 1;
   bool batch = true;
   std::size_t prefetch_from = SimulationSettings{}.prefetch_second_monomers_from;  // the default
+  bool balance = SimulationSettings{}.balance_threads;
 };
+
+// The threads' split each copy's balanced turns ended with: its next balanced turn goes on
+// from there (its turns without the balancer run the even split).
+std::vector<double> balanced_split[2];
 
 Simulation load(int n, const SimulationSettings& s) {
   const std::string path = bench::network_path(n);
@@ -55,9 +60,10 @@ Simulation load(int n, const SimulationSettings& s) {
   return sim;
 }
 
-double seconds_for(Simulation& sim, int steps, const Variant& v) {
+double seconds_for(Simulation& sim, int copy, int steps, const Variant& v) {
   omp_set_num_threads(v.threads);
-  sim.set_result_neutral_options(v.batch, v.prefetch_from);
+  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance);
+  sim.set_thread_shares(v.balance ? balanced_split[copy] : std::vector<double>{});
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
   for (int k = 0; k < steps; ++k) {
@@ -65,6 +71,7 @@ double seconds_for(Simulation& sim, int steps, const Variant& v) {
     sink += sim.stress()[0];  // the stretch records P_x every step
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (v.balance) balanced_split[copy] = sim.thread_shares();
   return sink == sink ? seconds : -seconds;  // (keeps the stress from being optimised away)
 }
 
@@ -80,7 +87,7 @@ double quantile(std::vector<double> v, double q) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|balance|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -96,11 +103,14 @@ int main(int argc, char** argv) {
     b.threads = 2;
   } else if (variant == "batch") {
     a.batch = false;
+  } else if (variant == "balance") {
+    a.threads = b.threads = 2;
+    a.balance = false;
   } else if (variant == "prefetch") {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, balance, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::network_settings();
@@ -110,7 +120,7 @@ int main(int argc, char** argv) {
   // next: the two copies' arrays lie at different addresses, which by itself moves the speed
   // by a few per cent, and the swap cancels that.
   Simulation sims[2] = {load(n, s), load(n, s)};
-  for (Simulation& sim : sims) seconds_for(sim, 200, a);  // past the first snap-in transient
+  for (int c = 0; c < 2; ++c) seconds_for(sims[c], c, 200, a);  // past the first snap-in transient
 
   std::vector<double> ratio[2];  // speed B / speed A per pair of turns, by which copy ran A
   double total_a = 0.0, total_b = 0.0;
@@ -120,11 +130,11 @@ int main(int argc, char** argv) {
     const bool a_first = (t / 2) % 2 == 0;
     double ta, tb;
     if (a_first) {
-      ta = seconds_for(sims[copy_a], steps, a);
-      tb = seconds_for(sims[1 - copy_a], steps, b);
+      ta = seconds_for(sims[copy_a], copy_a, steps, a);
+      tb = seconds_for(sims[1 - copy_a], 1 - copy_a, steps, b);
     } else {
-      tb = seconds_for(sims[1 - copy_a], steps, b);
-      ta = seconds_for(sims[copy_a], steps, a);
+      tb = seconds_for(sims[1 - copy_a], 1 - copy_a, steps, b);
+      ta = seconds_for(sims[copy_a], copy_a, steps, a);
     }
     total_a += ta;
     total_b += tb;

@@ -106,6 +106,53 @@ TEST(State, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
+// How the threads split the pairs never changes a result: splits imposed in turn every few
+// steps, from even to all on one thread, give the one-thread run's bits; and the balancer,
+// whose split follows the clock, does too.
+TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
+  const int before = omp_get_max_threads();
+  auto make = [](bool balance) {
+    Simulation c = fixtures::jostled_cluster(1100, 2.0, 8e6, 0.01, 23, 80.0, false);
+    SimulationSettings st = c.settings();
+    st.min_particles_per_thread = 1;
+    st.balance_threads = balance;
+    Simulation sim(c.particles(), c.box(), st);
+    sim.set_length_rate({0.4, 0.0, -0.2});
+    return sim;
+  };
+  omp_set_num_threads(1);
+  Simulation one = make(false);
+  one.run(400);
+  ASSERT_GT(one.neighbor_list().build_count(), 1u);  // the splits also meet a rebuilt list
+  const std::vector<std::vector<double>> two_way = {{0.9, 0.1}, {0.0, 1.0}, {0.3, 0.7}, {1.0, 0.0}, {}, {0.6, 0.4}};
+  const std::vector<std::vector<double>> three_way = {{0.1, 0.1, 0.8}, {0.0, 0.5, 0.5}, {0.7, 0.3, 0.0}, {}, {0.2, 0.6, 0.2}};
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    Simulation many = make(false);
+    const auto& splits = threads == 2 ? two_way : three_way;
+    for (int step = 0; step < 400; step += 10) {
+      many.set_thread_shares(splits[static_cast<std::size_t>(step / 10) % splits.size()]);
+      many.run(10);
+    }
+    Simulation balanced = make(true);
+    balanced.run(400);
+    // A thread left without pairs gets work back from the balancer.
+    Simulation recovering = make(true);
+    recovering.set_thread_shares(splits[1]);  // the first thread has none
+    recovering.run(100);
+    omp_set_num_threads(before);
+    EXPECT_FALSE(balanced.thread_shares().empty()) << "the balancer never moved the split on " << threads << " threads";
+    ASSERT_EQ(recovering.thread_shares().size(), static_cast<std::size_t>(threads));
+    EXPECT_GT(recovering.thread_shares()[0], 0.1) << threads;
+    for (const Simulation* s : {&many, &balanced}) {
+      expect_identical(one.capture(), s->capture());
+      EXPECT_TRUE(same_bits(one.elastic_energy(), s->elastic_energy())) << threads;
+      EXPECT_TRUE(same_bits(one.stress()[0], s->stress()[0])) << threads;
+      for (int c = 0; c < 6; ++c) EXPECT_TRUE(same_bits(one.pair_virial()[c], s->pair_virial()[c])) << c;
+    }
+  }
+}
+
 // Several blocks of the contact pass (over 256 monomers), a stretching box and a restart
 // in the middle: every sum, not only the trajectory, equals the uninterrupted run's.
 TEST(State, LargeSystemContinuesBitForBitIncludingTheSums) {

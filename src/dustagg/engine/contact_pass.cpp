@@ -95,17 +95,40 @@ using physics::PairGeometry;
   return true;
 }
 
-// Which particles need the slot gather on `threads` threads. Thread t owns the particles of
-// a contiguous range of blocks and evaluates the pairs whose first particle it owns; a
-// particle is "shared" when some pair whose first particle belongs to another thread also
-// touches it. Every other particle receives all its pairs from its own thread, in pair order.
+// Thread t owns the particles of a contiguous range of blocks: an even split in blocks, or
+// the blocks that hold its share of the pairs. Any split gives the same bits.
+std::vector<std::size_t> Simulation::split_blocks(int threads) const {
+  const std::size_t nblocks = block_begin_.size() - 1;
+  const std::size_t nt = static_cast<std::size_t>(threads);
+  std::vector<std::size_t> first_block(nt + 1, 0);
+  if (thread_share_.size() != nt) {  // the even split in blocks
+    for (std::size_t t = 0; t <= nt; ++t) first_block[t] = nblocks * t / nt;
+    return first_block;
+  }
+  // Thread t ends at the block boundary nearest to where its cumulative share of the pairs
+  // ends (never before the previous thread's end).
+  const double total = static_cast<double>(block_begin_[nblocks]);
+  double cumulative = 0.0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    cumulative += thread_share_[t - 1];
+    const double target = cumulative * total;
+    std::size_t b = first_block[t - 1];
+    while (b < nblocks && static_cast<double>(block_begin_[b + 1]) <= target) ++b;
+    if (b < nblocks && target - static_cast<double>(block_begin_[b]) > static_cast<double>(block_begin_[b + 1]) - target) ++b;
+    first_block[t] = b;
+  }
+  first_block[nt] = nblocks;
+  return first_block;
+}
+
+// Which particles need the slot gather on `threads` threads. Thread t evaluates the pairs
+// whose first particle it owns; a particle is "shared" when some pair whose first particle
+// belongs to another thread also touches it. Every other particle receives all its pairs
+// from its own thread, in pair order.
 void Simulation::assign_owners(int threads) {
   const std::size_t n = p_.size();
-  const std::size_t nblocks = block_begin_.size() - 1;
   owners_for_threads_ = threads;
-  owned_blocks_.assign(static_cast<std::size_t>(threads) + 1, 0);
-  for (int t = 0; t <= threads; ++t)
-    owned_blocks_[static_cast<std::size_t>(t)] = nblocks * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+  owned_blocks_ = split_blocks(threads);
   auto owner = [&](std::size_t particle) {
     const std::size_t b = particle / kParticleBlock;
     int t = 0;
@@ -120,6 +143,46 @@ void Simulation::assign_owners(int threads) {
     if (owner_of[pr.i] != owner_of[pr.j]) shared_[pr.j] = 1;
   for (std::size_t i = 0; i < n; ++i)
     if (shared_[i]) shared_particles_.push_back(static_cast<std::uint32_t>(i));
+}
+
+void Simulation::set_thread_shares(std::vector<double> shares) {
+  thread_share_ = std::move(shares);
+  owners_for_threads_ = 0;  // assign_owners() again before the next pass
+}
+
+// Each thread's speed in a pass is its pairs over its seconds; the new shares go halfway
+// from the shares the threads have towards shares proportional to their speeds. A thread's
+// speed is the upper quartile of its passes' speeds: the passes in which the OS took its
+// vCPU away for a while would otherwise make it look slow, and a thread that is simply
+// absent at times gains nothing from less work while the others lose by more.
+void Simulation::balance_threads(int threads) {
+  const std::size_t nt = static_cast<std::size_t>(threads);
+  std::vector<double> speed(nt), passes(kBalanceEvery);
+  double pairs_total = 0.0, speed_sum = 0.0;
+  std::size_t timed = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (int q = 0; q < kBalanceEvery; ++q) passes[static_cast<std::size_t>(q)] = pass_speed_[static_cast<std::size_t>(q) * nt + t];
+    std::sort(passes.begin(), passes.end());
+    speed[t] = passes[kBalanceEvery * 3 / 4];
+    pairs_total += static_cast<double>(pass_pairs_[t]);
+    if (pass_pairs_[t] > 0 && speed[t] > 0.0) {
+      speed_sum += speed[t];
+      ++timed;
+    }
+  }
+  if (timed == 0) return;  // nothing to go by
+  // A thread without pairs (or without a clock reading) is taken as fast as the others' mean,
+  // so that it gets work back.
+  double speed_total = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!(pass_pairs_[t] > 0 && speed[t] > 0.0)) speed[t] = speed_sum / static_cast<double>(timed);
+    speed_total += speed[t];
+  }
+  std::vector<double> shares(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    shares[t] = 0.5 * (static_cast<double>(pass_pairs_[t]) / pairs_total + speed[t] / speed_total);
+  thread_share_ = std::move(shares);
+  if (split_blocks(threads) != owned_blocks_) assign_owners(threads);  // else the shared particles stay
 }
 
 // One pass over the neighbour pairs, accumulating forces, torques, energies and the virial.
@@ -177,6 +240,19 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
 void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed) {
   const auto& pairs = neighbors_.pairs();
   const int threads = thread_count();
+  // The balancer moves the split between passes, never within one (phase 2 reads the slots
+  // that phase 1's split wrote).
+  const bool balance = settings_.balance_threads && threads > 1;
+  if (balance) {
+    if (pass_pairs_.size() != static_cast<std::size_t>(threads)) {
+      pass_speed_.assign(static_cast<std::size_t>(threads * kBalanceEvery), 0.0);
+      pass_pairs_.assign(static_cast<std::size_t>(threads), 0);
+      passes_since_balance_ = 0;
+    } else if (passes_since_balance_ == kBalanceEvery) {
+      balance_threads(threads);
+      passes_since_balance_ = 0;
+    }
+  }
   if (owners_for_threads_ != threads) assign_owners(threads);
   const bool any_shared = !shared_particles_.empty();
   // The batch path needs one set of pair constants for the whole batch: one species.
@@ -192,6 +268,7 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
   block_sums_.resize(nblocks);
 #pragma omp parallel num_threads(threads)
   for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
+    const double t_start = balance ? omp_get_wtime() : 0.0;
     const std::size_t b_first = owned_blocks_[static_cast<std::size_t>(t)];
     const std::size_t b_last = owned_blocks_[static_cast<std::size_t>(t) + 1];
     const std::size_t i_first = std::min(b_first * kParticleBlock, p_.size());
@@ -312,7 +389,15 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
           p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
         }
     }
+    if (balance) {
+      const std::size_t pairs_done = block_begin_[b_last] - block_begin_[b_first];
+      const double seconds = omp_get_wtime() - t_start;
+      pass_pairs_[static_cast<std::size_t>(t)] = pairs_done;
+      pass_speed_[static_cast<std::size_t>(passes_since_balance_ * threads + t)] =
+          seconds > 0.0 ? static_cast<double>(pairs_done) / seconds : 0.0;
+    }
   }
+  if (balance) ++passes_since_balance_;
 
   // Phase 2 (only where particles are shared): each shared particle sums the slots of its
   // pairs in pair order, which is again the one-thread order, then gets its half kick.

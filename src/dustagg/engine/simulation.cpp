@@ -264,7 +264,11 @@ void Simulation::step() {
 #pragma omp parallel num_threads(threads) reduction(| : bad, crossed) reduction(max : max_disp2)
   {
     const std::int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
-    const std::int64_t i_first = n * t / nt, i_last = n * (t + 1) / nt;
+    // The contact pass's split where there is one for this team (the balancer's, which
+    // follows the threads' speeds), else an even one: either way the same bits.
+    const bool owned = owners_for_threads_ == nt && nt == threads;
+    const std::int64_t i_first = owned ? std::min<std::int64_t>(static_cast<std::int64_t>(owned_blocks_[t] * kParticleBlock), n) : n * t / nt;
+    const std::int64_t i_last = owned ? std::min<std::int64_t>(static_cast<std::int64_t>(owned_blocks_[t + 1] * kParticleBlock), n) : n * (t + 1) / nt;
     // The kicks and the drift of this thread's monomers in one vectorised loop, which also
     // marks the few that crossed a face or moved by over half a box since the list's build.
     bad |= kick_and_drift(i_first, i_last, half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(),

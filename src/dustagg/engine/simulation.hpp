@@ -58,6 +58,11 @@ struct SimulationSettings {
   // machine a descheduled thread stalls all others), so below 2 x this it runs on one.
   // Results do not depend on it (the thread count never changes the bits).
   std::size_t min_particles_per_thread = 1024;
+  // Move the threads' shares of the contact pass (and of the drift) towards their measured
+  // speeds: on a VM one vCPU can run 20% slower than the other, and an even split waits for
+  // it. Never changes a result (any split gives the same bits); the split it picks depends
+  // on the clock, so it is not reproducible, and need not be.
+  bool balance_threads = true;
 };
 
 // Symmetric 3x3 tensor stored as xx, yy, zz, xy, xz, yz.
@@ -84,11 +89,14 @@ class Simulation {
     dt_ = dt_over_tc * base_.t_c;
   }
 
-  // Switches the options that never change a result (the SIMD batch, the prefetch), so that
-  // they can be timed against each other on one state (bench/interleaved_ab.cpp).
-  void set_result_neutral_options(bool batch_contact_pass, std::size_t prefetch_second_monomers_from) {
+  // Switches the options that never change a result (the SIMD batch, the prefetch, the
+  // thread balancer), so that they can be timed against each other on one state
+  // (bench/interleaved_ab.cpp).
+  void set_result_neutral_options(bool batch_contact_pass, std::size_t prefetch_second_monomers_from,
+                                  bool balance_threads = SimulationSettings{}.balance_threads) {
     settings_.batch_contact_pass = batch_contact_pass;
     settings_.prefetch_second_monomers_from = prefetch_second_monomers_from;
+    settings_.balance_threads = balance_threads;
   }
 
   // Sets dL/dt per axis [m/s]; each face then moves at half of it.
@@ -135,6 +143,12 @@ class Simulation {
   // Contact table: neighbour pairs, whether each is bonded, and its state.
   const std::vector<NeighborPair>& pairs() const { return neighbors_.pairs(); }
   const ContactTable& contacts() const { return contacts_; }
+  // The threads' shares of the pairs as the contact pass splits them (share[t] of thread t,
+  // summing to 1), empty while the split is the even one. set_thread_shares imposes a split
+  // (tests: with balance_threads off, an odd split must not change a result); shares of
+  // another length than the thread count are ignored, as is an empty vector (the even split).
+  const std::vector<double>& thread_shares() const { return thread_share_; }
+  void set_thread_shares(std::vector<double> shares);
   const VerletList& neighbor_list() const { return neighbors_; }
 
  private:
@@ -221,9 +235,20 @@ class Simulation {
   std::vector<PairRef> pairs_of_;
   // Ownership for the thread count in use (assign_owners): thread t evaluates the pairs of
   // blocks [owned_blocks_[t], owned_blocks_[t + 1]); shared particles gather from slots.
+  // The split is even in blocks until the balancer (balance_threads) or set_thread_shares
+  // gives shares of the pairs; then thread t takes the blocks that hold its share.
   void assign_owners(int threads);
+  std::vector<std::size_t> split_blocks(int threads) const;  // the first block of each thread, plus the end
   int owners_for_threads_ = 0;  // 0: to be assigned
   std::vector<std::size_t> owned_blocks_;
+  std::vector<double> thread_share_;
+  // The balancer (balance_threads): every kBalanceEvery passes the shares move halfway to the
+  // threads' measured speeds in phase 1.
+  void balance_threads(int threads);
+  static constexpr int kBalanceEvery = 16;
+  std::vector<double> pass_speed_;        // [pass * threads + t]: thread t's pairs per second in phase 1
+  std::vector<std::size_t> pass_pairs_;   // thread t's pairs in the last pass
+  int passes_since_balance_ = 0;
   std::vector<std::uint8_t> shared_;
   std::vector<std::uint32_t> shared_particles_;
 };
