@@ -403,6 +403,21 @@ TEST(ContactStep, EngineWithAndWithoutTheBatchGivesTheSameBits) {
   EXPECT_GT(a.rolling, 0.0);
 }
 
+// The drift of equal monomers takes 1/m, 1/I and the radius from registers: the same bits as
+// from the per-monomer arrays.
+TEST(ContactStep, EngineWithAndWithoutTheUniformDriftGivesTheSameBits) {
+  auto make = [](bool uniform) {
+    return stretching_cluster(700, 21, 80.0, [&](SimulationSettings& s) { s.uniform_monomer_drift = uniform; });
+  };
+  Simulation with = make(true), without = make(false);
+  with.run(600);
+  without.run(600);
+  fixtures::expect_identical(with.capture(), without.capture());
+  EXPECT_TRUE(same_bits(with.ledger().total(), without.ledger().total()));
+  EXPECT_TRUE(same_bits(with.boundary_work(), without.boundary_work()));
+  EXPECT_GT(with.neighbor_list().build_count(), 1u);  // the displacement since the build was measured and used
+}
+
 // The prefetch of second monomers (on by default only from N = 16384) is a hint to the
 // caches: always on, over 1 and 2 threads (where each thread stops at its own last pair), it
 // writes the bits it writes never on.

@@ -178,6 +178,9 @@ void Simulation::update_per_particle_constants() {
   }
   solid_volume_ = 0.0;
   for (double r : p_.radius) solid_volume_ += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  uniform_ = !p_.radius.empty() && settings_.uniform_monomer_drift;
+  for (std::size_t i = 0; i < p_.size() && uniform_; ++i)
+    uniform_ = inv_mass_[i] == inv_mass_[0] && inv_inertia_[i] == inv_inertia_[0] && p_.radius[i] == p_.radius[0];
 }
 
 void Simulation::refresh() {
@@ -202,10 +205,18 @@ namespace {
 // axis (minimum_image would shift it); for the others it stores |x - x_ref|^2, which is then
 // exactly what minimum_image would give. Returns 1 when a step moved a monomer by more than
 // sqrt(limit2) radii or made its spin non-finite (NaN fails both tests).
+// kUniform: every monomer has the 1/m, 1/I and radius of `same` (the usual single-size
+// aggregate), which the loop then takes from registers instead of three arrays: the same
+// values, so the same bits, for 24 bytes less to read per monomer (the loop is bound by
+// memory; 4-5% of a step, docs/performance.md).
+struct UniformMonomer {
+  double inv_mass = 0.0, inv_inertia = 0.0, radius = 0.0;
+};
+template <bool kUniform>
 [[gnu::noinline]] int kick_and_drift(std::int64_t i_first, std::int64_t i_last, double half_dt, double dt, double limit2,
                                      const Vec3& length, Particles& p, const double* __restrict inv_mass,
-                                     const double* __restrict inv_inertia, const Vec3* x_ref,
-                                     std::int64_t* __restrict flag, double* __restrict disp2) {
+                                     const double* __restrict inv_inertia, const UniformMonomer same, const Vec3* x_ref,
+                                     double* __restrict disp2) {
   Vec3* __restrict x = p.x.data();
   Vec3* __restrict v = p.v.data();
   Vec3* __restrict omega = p.omega.data();
@@ -216,14 +227,15 @@ namespace {
   int bad = 0;
 #pragma GCC ivdep
   for (std::int64_t i = i_first; i < i_last; ++i) {
-    v[i] += force[i] * (half_dt * inv_mass[i]);
-    omega[i] += torque[i] * (half_dt * inv_inertia[i]);
+    v[i] += force[i] * (half_dt * (kUniform ? same.inv_mass : inv_mass[i]));
+    omega[i] += torque[i] * (half_dt * (kUniform ? same.inv_inertia : inv_inertia[i]));
     // The kick was the last use of the force: zero it for the contact pass to add into
     // (here, while it is in the cache, rather than in a pass of its own).
     force[i] = Vec3{};
     torque[i] = Vec3{};
     const Vec3 dx = v[i] * dt;
-    bad |= static_cast<int>(!(norm2(dx) <= limit2 * radius[i] * radius[i])) | static_cast<int>(!std::isfinite(norm2(omega[i])));
+    const double r = kUniform ? same.radius : radius[i];
+    bad |= static_cast<int>(!(norm2(dx) <= limit2 * r * r)) | static_cast<int>(!std::isfinite(norm2(omega[i])));
     x[i] += dx;
     const Vec3 y = x[i];
     // PeriodicBox::wrap moves a monomer when x >= L/2 or x < -L/2 in an axis.
@@ -235,8 +247,7 @@ namespace {
     const std::int64_t far = static_cast<std::int64_t>(!(std::abs(d.x) <= half_length.x)) |
                              static_cast<std::int64_t>(!(std::abs(d.y) <= half_length.y)) |
                              static_cast<std::int64_t>(!(std::abs(d.z) <= half_length.z));
-    flag[i] = outside | far;
-    disp2[i] = norm2(d);
+    disp2[i] = (outside | far) ? -1.0 : norm2(d);  // -1: marked (a norm is never negative, nor NaN unmarked)
   }
   return bad;
 }
@@ -255,7 +266,6 @@ void Simulation::step() {
   const bool list_sized = neighbors_.valid_for(p_.size());
   const std::vector<Vec3>& x_build = neighbors_.positions_at_build();
   double max_disp2 = 0.0;  // a max: the same whatever the order, so threads cannot change it
-  drift_flag_.resize(p_.size());
   drift_disp2_.resize(p_.size());
   // Without a valid list there is no displacement to measure (the list is rebuilt anyway):
   // measure from the origin, into an array of its own (x_ref must not alias the positions).
@@ -271,12 +281,14 @@ void Simulation::step() {
     const std::int64_t i_last = owned ? std::min<std::int64_t>(static_cast<std::int64_t>(owned_blocks_[t + 1] * kParticleBlock), n) : n * (t + 1) / nt;
     // The kicks and the drift of this thread's monomers in one vectorised loop, which also
     // marks the few that crossed a face or moved by over half a box since the list's build.
-    bad |= kick_and_drift(i_first, i_last, half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(),
-                          inv_inertia_.data(), x_ref, drift_flag_.data(), drift_disp2_.data());
+    const UniformMonomer same = uniform_ ? UniformMonomer{inv_mass_[0], inv_inertia_[0], p_.radius[0]} : UniformMonomer{};
+    auto drift = uniform_ ? kick_and_drift<true> : kick_and_drift<false>;
+    bad |= drift(i_first, i_last, half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(), inv_inertia_.data(), same,
+                 x_ref, drift_disp2_.data());
     // Then, one by one, what the marked ones need: the remap into the box (and its kinetic
     // jump) and the minimum-image displacement; the others' displacement is already known.
     for (std::int64_t i = i_first; i < i_last; ++i) {
-      if (drift_flag_[i] == 0) {
+      if (drift_disp2_[i] >= 0.0) {
         if (list_sized) max_disp2 = std::max(max_disp2, drift_disp2_[i]);
         continue;
       }

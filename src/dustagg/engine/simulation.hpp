@@ -63,6 +63,10 @@ struct SimulationSettings {
   // it. Never changes a result (any split gives the same bits); the split it picks depends
   // on the clock, so it is not reproducible, and need not be.
   bool balance_threads = true;
+  // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
+  // from registers rather than from per-monomer arrays (the same bits). Off: always the arrays.
+  // For tests.
+  bool uniform_monomer_drift = true;
 };
 
 // Symmetric 3x3 tensor stored as xx, yy, zz, xy, xz, yz.
@@ -174,6 +178,7 @@ class Simulation {
   std::uint64_t step_ = 0;
 
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m, 1/I per particle: the kicks multiply
+  bool uniform_ = false;  // every monomer has the same 1/m, 1/I and radius (and uniform_monomer_drift is on)
   double solid_volume_ = 0.0;  // sum of 4/3 pi r^3 [m^3]: filling_factor() runs every step
 
   VerletList neighbors_;
@@ -184,8 +189,7 @@ class Simulation {
   Sym3 virial_{};
   double boundary_work_ = 0.0, boundary_power_ = 0.0;
   std::vector<double> remap_kinetic_;  // per particle, this step's kinetic jump at a crossing
-  std::vector<std::int64_t> drift_flag_;  // per particle, this step: 1 if it needs the remap or an image shift
-  std::vector<double> drift_disp2_;       // per particle, this step: |x - x_build|^2 when not flagged [m^2]
+  std::vector<double> drift_disp2_;  // per particle, this step: |x - x_build|^2 [m^2], or -1 if it needs the remap or an image shift
   std::vector<Vec3> no_list_ref_;         // zeros: the drift's reference when the list is not sized
 
   // The contact pass runs in phases so that results do not depend on the thread count:
