@@ -37,22 +37,9 @@ case $ORDER in
 esac
 W=out/compare_lammps; rm -rf $W; mkdir -p $W
 cp build/dustagg $W/dustagg.bin   # a private copy: rebuilding the tree must not change it mid-run
-DT_TC=$($W/dustagg.bin info --material ice --json | /usr/bin/python3 -c "import json,sys; print(1.9e-11/json.load(sys.stdin)['t_c'])")
 for deform in 0 1; do
   vb=0; [ $deform = 1 ] && vb=0.05   # LAMMPS VBOX = dLx/dt = 0.1 m/s, i.e. v_b = 0.05 m/s per face
-  cat > $W/dustagg_$deform.toml <<TOML
-[particles]
-file = "$(pwd)/bench/data/$NET.xyz"
-$ORDER_KEY
-[integrator]
-dt_tc = $DT_TC
-damping_kn = 0.01
-[dynamics]
-steps = $STEPS
-boundary_speed = [$vb, 0, 0]
-[output]
-thermo_every = 2000
-TOML
+  bash bench/network_config.sh $W/dustagg.bin bench/data/$NET.xyz $STEPS $vb 2000 "$ORDER_KEY" > $W/dustagg_$deform.toml
   for r in $(seq $REPS); do
     if [ "$PAIRED" = 1 ]; then
       core_l=$((r % 2)); core_d=$((1 - core_l))

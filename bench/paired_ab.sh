@@ -17,20 +17,7 @@ N=${3:-16384}; STEPS=${4:-3000}; REPS=${5:-12}
 bash bench/make_networks.sh >/dev/null
 W=out/paired_ab; rm -rf $W; mkdir -p $W
 cp "$1" $W/a.bin; cp "$2" $W/b.bin   # private copies: rebuilding the tree must not change them mid-run
-DT_TC=$($W/a.bin info --material ice --json | /usr/bin/python3 -c "import json,sys; print(1.9e-11/json.load(sys.stdin)['t_c'])")
-cat > $W/run.toml <<TOML
-[particles]
-file = "$(pwd)/bench/data/agg$N.xyz"
-order = "spatial"
-[integrator]
-dt_tc = $DT_TC
-damping_kn = 0.01
-[dynamics]
-steps = $STEPS
-boundary_speed = [0.05, 0, 0]
-[output]
-thermo_every = 1000
-TOML
+bash bench/network_config.sh $W/a.bin bench/data/agg$N.xyz $STEPS 0.05 1000 'order = "spatial"' > $W/run.toml
 for r in $(seq $REPS); do
   core_a=$((r % 2)); core_b=$((1 - core_a))
   taskset -c $core_a $W/a.bin run $W/run.toml -o $W/a.$r --threads 1 > /dev/null &
