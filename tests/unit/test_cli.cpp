@@ -61,6 +61,19 @@ TEST(Cli, DynamicsRunWritesConsistentOutputs) {
   EXPECT_EQ(s["N"], 2);
   EXPECT_EQ(s["contacts"], 1);
   EXPECT_LT(std::abs(s["relative_energy_change"].get<double>()), 1e-2);
+  // Where the time went: every step counted, the parts and the rest within the wall time,
+  // and the same breakdown printed as the run's last line.
+  const auto& timing = s["timing"];
+  EXPECT_EQ(timing["steps"], 2000);
+  double parts = 0.0;
+  for (const char* k : {"contact_pass_s", "drift_s", "neighbor_s", "shared_gather_s", "other_s"}) {
+    EXPECT_GE(timing[k].get<double>(), 0.0) << k;
+    parts += timing[k].get<double>();
+  }
+  EXPECT_GT(timing["contact_pass_s"].get<double>(), 0.0);
+  EXPECT_NEAR(parts, timing["wall_s"].get<double>(), 1e-9 + 1e-12 * parts);
+  EXPECT_LE(timing["wall_s"].get<double>(), s["wall_time_s"].get<double>());
+  EXPECT_NE(r.out.find("timing: contact pass "), std::string::npos) << r.out;
   // Thermo: header + rows at 0, 500, ..., 2000; its last total equals the summary's.
   std::istringstream thermo(slurp(d / "out" / "thermo.tsv"));
   std::string line, last;

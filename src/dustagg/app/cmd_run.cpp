@@ -145,6 +145,45 @@ nlohmann::ordered_json energies_json(const ThermoSample& s) {
   return j;
 }
 
+// Where the steps' time went (engine/step_timings.hpp), against the wall time `wall_s` of the
+// same stretch of the run: what the steps did not take ("other") is output, checks and the
+// protocol's own work.
+nlohmann::ordered_json timing_json(const StepTimings& t, double wall_s) {
+  nlohmann::ordered_json j;
+  j["wall_s"] = wall_s;
+  j["steps"] = t.steps;
+  j["contact_pass_s"] = t.contact_pass_s;
+  j["drift_s"] = t.drift_s;
+  j["neighbor_s"] = t.neighbor_s;
+  j["shared_gather_s"] = t.shared_gather_s;
+  j["other_s"] = std::max(0.0, wall_s - t.total_s());
+  j["thread_busy_s"] = t.thread_busy_s;
+  j["slowest_thread_busy_s"] = t.slowest_thread_busy_s;
+  j["thread_imbalance"] = t.thread_imbalance();
+  return j;
+}
+
+// One line, as LAMMPS ends a run with its breakdown.
+std::string timing_line(const StepTimings& t, double wall_s) {
+  const double w = wall_s > 0.0 ? wall_s : 1.0;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "timing: contact pass %.1f%%, drift %.1f%%, neighbour rebuilds %.1f%%, shared-monomer gather %.1f%%, other %.1f%% "
+                "of %.3g s (%llu steps)",
+                100.0 * t.contact_pass_s / w, 100.0 * t.drift_s / w, 100.0 * t.neighbor_s / w, 100.0 * t.shared_gather_s / w,
+                100.0 * std::max(0.0, wall_s - t.total_s()) / w, wall_s, static_cast<unsigned long long>(t.steps));
+  std::string line = buf;
+  if (t.thread_busy_s.size() > 1) {
+    // Of the contact pass: the waits for the slowest thread, and the team's start and end.
+    const double pass = t.contact_pass_s > 0.0 ? t.contact_pass_s : 1.0;
+    std::snprintf(buf, sizeof buf, "; %zu threads: of the contact pass, %.1f%% waiting for the slowest thread, %.1f%% starting and ending",
+                  t.thread_busy_s.size(), 100.0 * (t.slowest_thread_busy_s - t.mean_thread_busy_s()) / pass,
+                  100.0 * std::max(0.0, t.contact_pass_s - t.slowest_thread_busy_s) / pass);
+    line += buf;
+  }
+  return line;
+}
+
 // SIGINT and SIGTERM ask the run to stop at the end of the current step, with a state file.
 std::atomic<int> g_stop_signal{0};
 extern "C" void request_stop(int sig) { g_stop_signal.store(sig); }
@@ -456,6 +495,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       stage_table = &table;
       ProgressLine progress("compress");
       const auto tc = std::chrono::steady_clock::now();
+      const StepTimings timing_before_compress = sim.timings();
       const CompressResult r = run_compression(
           sim, cc,
           [&](const CompressWindow& w) {
@@ -485,6 +525,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       sc["contacts"] = sim.contact_count();
       sc["coordination"] = 2.0 * static_cast<double>(sim.contact_count()) / static_cast<double>(sim.particles().size());
       sc["wall_time_s"] = wall;
+      sc["timing"] = timing_json(sim.timings() - timing_before_compress, wall);
       nlohmann::ordered_json snaps = nlohmann::ordered_json::array();
       for (double phi : cc.snapshot_filling_factors) snaps.push_back({{"phi", phi}, {"state", compression_snapshot_file(phi)}});
       if (!snaps.empty()) sc["snapshots"] = snaps;
@@ -536,6 +577,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
       stage_table = &table;
       ProgressLine progress("stretch");
       const auto ts = std::chrono::steady_clock::now();
+      const StepTimings timing_before_stretch = sim.timings();
       const StretchResult r = run_stretch(
           sim, sc,
           [&](const StretchWindow& w) {
@@ -570,6 +612,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
                             {"stable_dt_tc_final", bound_final.stable_dt_tc},
                             {"wall_time_s", wall}};
       if (sc.average_strain > 0) summary["stretch"]["average_strain"] = sc.average_strain;
+      summary["stretch"]["timing"] = timing_json(sim.timings() - timing_before_stretch, wall);
       std::cout << "stretch: tensile strength " << r.tensile_strength_Pa << " Pa at phi = " << r.phi_at_max
                 << " (phi_init = " << r.phi_init << "), " << r.steps << " steps, " << wall << " s; stopped: "
                 << r.stop_reason << "\n";
@@ -613,6 +656,9 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
   summary["neighbor_rebuilds"] = sim.neighbor_list().build_count();
   summary["wall_time_s"] = wall;
   summary["particle_steps_per_s"] = wall > 0 ? static_cast<double>(sim.particles().size() * sim.step_count()) / wall : 0.0;
+  // This process's part only: a resumed run's earlier steps were timed by another.
+  const double wall_here = wall - wall_before;
+  summary["timing"] = timing_json(sim.timings(), wall_here);
   if (ckpt) summary["resumed_from_step"] = ckpt->state.step;
   write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
   // The run is complete: its checkpoints, and the mid-run state an interruption left, are no
@@ -622,6 +668,7 @@ int run_config_file(const std::string& config_path, const std::string& out_dir, 
   std::cout << "wrote " << out_dir << "/ (config.toml, thermo.tsv, final.xyz, final.state, summary.json"
             << (cfg.compress ? ", compress.tsv, compressed.state, compressed.xyz" : "")
             << (cfg.stretch ? ", stress.csv" : "") << "); wall time " << wall << " s\n";
+  std::cout << timing_line(sim.timings(), wall_here) << "\n";
   return 0;
 }
 

@@ -237,12 +237,19 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
   if (m > 0) physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
 }
 
-void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed) {
+void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, double timed_from) {
   const auto& pairs = neighbors_.pairs();
   const int threads = thread_count();
   // The balancer moves the split between passes, never within one (phase 2 reads the slots
   // that phase 1's split wrote).
   const bool balance = settings_.balance_threads && threads > 1;
+  // Only a step's pass is timed (the setup's passes are no steps). Each thread's busy time
+  // takes two clock readings of its own, so only where there are several threads: a reading
+  // costs about 40 ns on these VMs, and a step at N = 256 about 15 us.
+  const bool timed = timed_from >= 0.0;
+  const bool time_threads = timed && threads > 1;
+  if (timed && timings_.thread_busy_s.size() < static_cast<std::size_t>(threads)) timings_.thread_busy_s.resize(static_cast<std::size_t>(threads), 0.0);
+  if (timed) pass_busy_s_.assign(static_cast<std::size_t>(threads), 0.0);
   if (balance) {
     if (pass_pairs_.size() != static_cast<std::size_t>(threads)) {
       pass_speed_.assign(static_cast<std::size_t>(threads * kBalanceEvery), 0.0);
@@ -268,7 +275,7 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
   block_sums_.resize(nblocks);
 #pragma omp parallel num_threads(threads)
   for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
-    const double t_start = balance ? omp_get_wtime() : 0.0;
+    const double t_start = balance || time_threads ? omp_get_wtime() : 0.0;
     const std::size_t b_first = owned_blocks_[static_cast<std::size_t>(t)];
     const std::size_t b_last = owned_blocks_[static_cast<std::size_t>(t) + 1];
     const std::size_t i_first = std::min(b_first * kParticleBlock, p_.size());
@@ -389,9 +396,10 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
           p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
         }
     }
+    const double seconds = balance || time_threads ? omp_get_wtime() - t_start : 0.0;
+    if (time_threads) pass_busy_s_[static_cast<std::size_t>(t)] = seconds;
     if (balance) {
       const std::size_t pairs_done = block_begin_[b_last] - block_begin_[b_first];
-      const double seconds = omp_get_wtime() - t_start;
       pass_pairs_[static_cast<std::size_t>(t)] = pairs_done;
       pass_speed_[static_cast<std::size_t>(passes_since_balance_ * threads + t)] =
           seconds > 0.0 ? static_cast<double>(pairs_done) / seconds : 0.0;
@@ -401,6 +409,7 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
 
   // Phase 2 (only where particles are shared): each shared particle sums the slots of its
   // pairs in pair order, which is again the one-thread order, then gets its half kick.
+  const double t_gather = timed && any_shared ? omp_get_wtime() : 0.0;
   if (any_shared) {
     const std::int64_t n_shared = static_cast<std::int64_t>(shared_particles_.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -427,7 +436,20 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
     }
   }
 
-  // Phase 3: the block sums, in block order.
+  if (timed) {
+    const double t_end = omp_get_wtime();
+    if (!time_threads) pass_busy_s_[0] = t_end - timed_from;  // one thread: busy for the whole pass
+    double slowest = 0.0;
+    for (std::size_t t = 0; t < pass_busy_s_.size(); ++t) {
+      timings_.thread_busy_s[t] += pass_busy_s_[t];
+      slowest = std::max(slowest, pass_busy_s_[t]);
+    }
+    timings_.slowest_thread_busy_s += slowest;
+    timings_.contact_pass_s += (any_shared ? t_gather : t_end) - timed_from;
+    if (any_shared) timings_.shared_gather_s += t_end - t_gather;
+  }
+
+  // Phase 3: the block sums, in block order (a few dozen blocks: not timed).
   elastic_ = {};
   virial_ = {};
   boundary_power_ = 0.0;

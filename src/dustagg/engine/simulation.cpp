@@ -255,6 +255,7 @@ template <bool kUniform>
 }  // namespace
 
 void Simulation::step() {
+  const double t_start = omp_get_wtime();
   const double half = 0.5 * dt_;
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   box_.advance(dt_);  // the faces move over the step; crossings are remapped after the drift
@@ -308,9 +309,17 @@ void Simulation::step() {
       remap_work += e;
       e = 0.0;
     }
-  if (!list_sized || neighbors_.exceeds_skin(max_disp2, box_)) rebuild_neighbors();
+  const double t_drifted = omp_get_wtime();
+  timings_.drift_s += t_drifted - t_start;
+  double t_forces = t_drifted;
+  if (!list_sized || neighbors_.exceeds_skin(max_disp2, box_)) {
+    rebuild_neighbors();
+    t_forces = omp_get_wtime();
+    timings_.neighbor_s += t_forces - t_drifted;
+  }
   const double power_before = boundary_power_;
-  compute_forces(dt_, false, half, true);  // includes the second half kick
+  compute_forces(dt_, false, half, true, t_forces);  // includes the second half kick (and times its phases)
+  ++timings_.steps;
   boundary_work_ += 0.5 * (power_before + boundary_power_) * dt_ + remap_work;
   ++step_;
   time_ += dt_;

@@ -13,6 +13,7 @@
 #include "dustagg/neighbor/verlet_list.hpp"
 #include "dustagg/physics/contact_law.hpp"
 #include "dustagg/engine/contact_table.hpp"
+#include "dustagg/engine/step_timings.hpp"
 #include "dustagg/physics/contact_step_batch.hpp"
 #include "dustagg/physics/material.hpp"
 #include "dustagg/state/energy_ledger.hpp"
@@ -154,6 +155,8 @@ class Simulation {
   const std::vector<double>& thread_shares() const { return thread_share_; }
   void set_thread_shares(std::vector<double> shares);
   const VerletList& neighbor_list() const { return neighbors_; }
+  // Wall-clock time by part of the step, over every step() this object took (step_timings.hpp).
+  const StepTimings& timings() const { return timings_; }
 
  private:
   [[noreturn]] void report_fault() const;
@@ -165,7 +168,8 @@ class Simulation {
   // Forces, torques, energies and the virial at the current positions; with kick_dt != 0,
   // then v += F kick_dt / m and omega += T kick_dt / I (the integrator's closing half kick).
   // forces_zeroed: every force and torque is zero already (the drift zeroes them).
-  void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0, bool forces_zeroed = false);
+  // timed_from >= 0: a step's pass, which started at that omp_get_wtime(): timed into timings_.
+  void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0, bool forces_zeroed = false, double timed_from = -1.0);
 
   Particles p_;
   PeriodicBox box_;
@@ -188,6 +192,8 @@ class Simulation {
   physics::ContactEnergy elastic_;
   Sym3 virial_{};
   double boundary_work_ = 0.0, boundary_power_ = 0.0;
+  StepTimings timings_;
+  std::vector<double> pass_busy_s_;  // this pass: each thread's busy seconds
   std::vector<double> remap_kinetic_;  // per particle, this step's kinetic jump at a crossing
   std::vector<double> drift_disp2_;  // per particle, this step: |x - x_build|^2 [m^2], or -1 if it needs the remap or an image shift
   std::vector<Vec3> no_list_ref_;         // zeros: the drift's reference when the list is not sized
