@@ -4,9 +4,12 @@
 
 #include <cmath>
 
+#include <omp.h>
+
 #include "dustagg/physics/contact_law.hpp"
 #include "dustagg/protocol/stretch.hpp"
 #include "support/fixtures.hpp"
+#include "support/same_bits.hpp"
 
 using namespace dustagg;
 
@@ -102,14 +105,42 @@ TEST(Stretch, WindowMeansAndTheMaximum) {
   EXPECT_EQ(t.window_at_max, 3u);
 }
 
-// The stress's kinetic part is summed in eight interleaved lanes (the last N mod 8 monomers in
-// the first): it is still sum m v_a v_b, here against a long-double sum, for N = 30 and 700
-// (both with a remainder) in jostled clusters.
+// The stress's kinetic part is summed per block of 256 monomers in eight interleaved lanes
+// (the last N mod 8 monomers of a block in the first), the blocks in order, on two threads each
+// thread its own blocks: it is still sum m v_a v_b, here against a long-double sum, for N = 30
+// (one block) and 700 (three, with remainders) in jostled clusters, with the same bits on one
+// thread and on two.
 TEST(Stretch, StressKineticPartIsTheSumOfMassTimesVelocities) {
   struct Case { std::size_t n; std::uint64_t seed; double box_r0; };
+  const int threads_before = omp_get_max_threads();
   for (const Case& k : {Case{30, 12, 30.0}, Case{700, 21, 80.0}}) {
-    Simulation sim = fixtures::jostled_cluster(k.n, 2.0, 8e6, 0.01, k.seed, k.box_r0, false);
+    Simulation cluster = fixtures::jostled_cluster(k.n, 2.0, 8e6, 0.01, k.seed, k.box_r0, false);
+    SimulationSettings st = cluster.settings();
+    st.min_particles_per_thread = 1;  // two threads even for 30 monomers
+    omp_set_num_threads(2);
+    Simulation two(cluster.particles(), cluster.box(), st);
+    two.run(50);
+    const Sym3 s_two = two.stress();
+    omp_set_num_threads(1);
+    Simulation sim(cluster.particles(), cluster.box(), st);
     sim.run(50);
+    omp_set_num_threads(threads_before);
+    for (int c = 0; c < 6; ++c) EXPECT_TRUE(fixtures::same_bits(sim.stress()[c], s_two[c])) << k.n << " " << c;
+    // The same monomers as a gas on a lattice (no contacts, no virial), where the stress is
+    // the kinetic part alone, to the last bit: one thread against two.
+    Particles gas = cluster.particles();
+    const double spacing = 3.0 * gas.radius[0];
+    const auto side = static_cast<std::size_t>(std::ceil(std::cbrt(static_cast<double>(k.n))));
+    for (std::size_t i = 0; i < gas.size(); ++i)
+      gas.x[i] = Vec3{static_cast<double>(i % side), static_cast<double>(i / side % side), static_cast<double>(i / (side * side))} * spacing;
+    omp_set_num_threads(2);
+    const Simulation gas_two(gas, cluster.box(), st);
+    omp_set_num_threads(1);
+    const Simulation gas_one(gas, cluster.box(), st);
+    omp_set_num_threads(threads_before);
+    ASSERT_EQ(gas_one.contact_count(), 0u);
+    EXPECT_EQ(gas_one.pair_virial()[0], 0.0);
+    for (int c = 0; c < 6; ++c) EXPECT_TRUE(fixtures::same_bits(gas_one.stress()[c], gas_two.stress()[c])) << k.n << " " << c;
     const Particles& p = sim.particles();
     long double kin[6] = {}, scale[6] = {};
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -339,19 +339,19 @@ double Simulation::rotational_kinetic_energy() const {
 
 namespace {
 
-// sum_i m_i v_i v_i (xx, yy, zz, xy, xz, yz) in kLanes interleaved partial sums (lane l takes
-// the monomers i = l mod kLanes in order, the last N mod kLanes go to lane 0), added pairwise
-// at the end: a fixed order, so the same bits on any thread count, in one SIMD register per
-// component. A single running sum would make each of the N additions wait for the one before.
-Sym3 kinetic_tensor(const Particles& p) {
+// sum_i m_i v_i v_i (xx, yy, zz, xy, xz, yz) over the monomers [first, last) in kLanes
+// interleaved partial sums (lane l takes the monomers i = first + l mod kLanes in order, the
+// last (last - first) mod kLanes go to lane 0), added pairwise at the end, in one SIMD
+// register per component. A single running sum would make each addition wait for the one
+// before.
+Sym3 kinetic_tensor_of(const Particles& p, std::size_t first, std::size_t last) {
   constexpr std::size_t kLanes = 8;
   using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
   Lanes xx{}, yy{}, zz{}, xy{}, xz{}, yz{};
-  const std::size_t n = p.size();
   const Vec3* __restrict v = p.v.data();
   const double* __restrict mass = p.mass.data();
-  std::size_t i = 0;
-  for (; i + kLanes <= n; i += kLanes) {
+  std::size_t i = first;
+  for (; i + kLanes <= last; i += kLanes) {
     Lanes vx, vy, vz, m;
     for (std::size_t l = 0; l < kLanes; ++l) {
       vx[l] = v[i + l].x;
@@ -367,7 +367,7 @@ Sym3 kinetic_tensor(const Particles& p) {
     xz += mvx * vz;
     yz += mvy * vz;
   }
-  for (; i < n; ++i) {
+  for (; i < last; ++i) {
     const Vec3 u = v[i];
     const double m = mass[i];
     xx[0] += (m * u.x) * u.x;
@@ -383,8 +383,38 @@ Sym3 kinetic_tensor(const Particles& p) {
 
 }  // namespace
 
+// sum_i m_i v_i v_i per block of the contact pass's kParticleBlock monomers, the blocks then
+// added in block order: a fixed order, so the same bits on any thread count (and, for up to
+// one block, the bits of one sum over all monomers). On several threads each thread sums the
+// blocks it owns in the contact pass, whose velocities its closing half kick just wrote:
+// summed on one thread, every step of a compression or a stretch pulled the other thread's
+// velocities into its cache, and the other thread's next drift then waited for them (the
+// N = 16384 compression's drift took 2.4x as long on two threads).
+Sym3 Simulation::kinetic_tensor() const {
+  const std::size_t n = p_.size();
+  const std::size_t nblocks = (n + kParticleBlock - 1) / kParticleBlock;
+  if (nblocks <= 1) return kinetic_tensor_of(p_, 0, n);
+  std::vector<Sym3> block(nblocks);
+  auto sum_blocks = [&](std::size_t b_first, std::size_t b_last) {
+    for (std::size_t b = b_first; b < b_last; ++b)
+      block[b] = kinetic_tensor_of(p_, b * kParticleBlock, std::min((b + 1) * kParticleBlock, n));
+  };
+  const int threads = thread_count();
+  if (threads > 1 && owners_for_threads_ == threads && owned_blocks_.back() == nblocks) {
+#pragma omp parallel num_threads(threads)
+    for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads())
+      sum_blocks(owned_blocks_[static_cast<std::size_t>(t)], owned_blocks_[static_cast<std::size_t>(t) + 1]);
+  } else {
+    sum_blocks(0, nblocks);
+  }
+  Sym3 total = block[0];
+  for (std::size_t b = 1; b < nblocks; ++b)
+    for (int c = 0; c < 6; ++c) total[c] += block[b][c];
+  return total;
+}
+
 Sym3 Simulation::stress() const {
-  const Sym3 kin = kinetic_tensor(p_);
+  const Sym3 kin = kinetic_tensor();
   Sym3 s{};
   const double V = box_.volume();
   for (int c = 0; c < 6; ++c) s[c] = -(kin[c] + virial_[c]) / V;

@@ -161,6 +161,7 @@ class Simulation {
  private:
   [[noreturn]] void report_fault() const;
   int thread_count() const;  // the threads a step uses (see min_particles_per_thread)
+  Sym3 kinetic_tensor() const;  // sum_i m_i v_i v_i [J], in a fixed order on any thread count
   void setup_species_and_neighbors();
   void rebuild_neighbors();
   // 1/m, 1/I and the solid volume, from the particle arrays (at setup and in refresh()).
