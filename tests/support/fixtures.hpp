@@ -32,4 +32,17 @@ inline Simulation jostled_cluster(std::size_t n, double v_max, double w_max, dou
   return Simulation(std::move(p), PeriodicBox({L, L, L}), ice_settings(damping_kn));
 }
 
+// A jostled cluster of n monomers (not at the equilibrium overlap, in a cube of 80 r0) in a
+// box stretching at dL/dt = (0.4, 0, -0.2) m/s, which splits over threads from one monomer
+// per thread on: over 256 monomers the threads share the contact pass's blocks.
+inline Simulation stretched_cluster(std::size_t n, std::uint64_t seed, bool balance_threads = true) {
+  Simulation c = jostled_cluster(n, 2.0, 8e6, 0.01, seed, 80.0, false);
+  SimulationSettings st = c.settings();
+  st.min_particles_per_thread = 1;
+  st.balance_threads = balance_threads;
+  Simulation sim(c.particles(), c.box(), st);
+  sim.set_length_rate({0.4, 0.0, -0.2});
+  return sim;
+}
+
 }  // namespace dustagg::fixtures

@@ -84,14 +84,7 @@ TEST(State, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_TRUE(same_bits(one.total_energy(), two.total_energy()));
   EXPECT_TRUE(same_bits(one.stress()[0], two.stress()[0]));
   // Several blocks of pairs, so that the threads split the contact pass between them.
-  auto large = [] {
-    Simulation c = fixtures::jostled_cluster(700, 2.0, 8e6, 0.01, 21, 80.0, false);
-    SimulationSettings st = c.settings();
-    st.min_particles_per_thread = 1;
-    Simulation sim(c.particles(), c.box(), st);
-    sim.set_length_rate({0.4, 0.0, -0.2});
-    return sim;
-  };
+  auto large = [] { return fixtures::stretched_cluster(700, 21); };
   omp_set_num_threads(1);
   Simulation large_one = large();
   large_one.run(300);
@@ -111,15 +104,7 @@ TEST(State, ResultsDoNotDependOnTheThreadCount) {
 // whose split follows the clock, does too.
 TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
   const int before = omp_get_max_threads();
-  auto make = [](bool balance) {
-    Simulation c = fixtures::jostled_cluster(1100, 2.0, 8e6, 0.01, 23, 80.0, false);
-    SimulationSettings st = c.settings();
-    st.min_particles_per_thread = 1;
-    st.balance_threads = balance;
-    Simulation sim(c.particles(), c.box(), st);
-    sim.set_length_rate({0.4, 0.0, -0.2});
-    return sim;
-  };
+  auto make = [](bool balance) { return fixtures::stretched_cluster(1100, 23, balance); };
   omp_set_num_threads(1);
   Simulation one = make(false);
   one.run(400);

@@ -14,17 +14,6 @@ using namespace dustagg;
 
 namespace {
 
-// 1100 monomers (five blocks of the contact pass), jostled, in a stretching box: the list is
-// rebuilt within a few hundred steps.
-Simulation stretched_cluster() {
-  Simulation c = fixtures::jostled_cluster(1100, 2.0, 8e6, 0.01, 23, 80.0, false);
-  SimulationSettings st = c.settings();
-  st.min_particles_per_thread = 1;
-  Simulation sim(c.particles(), c.box(), st);
-  sim.set_length_rate({0.4, 0.0, -0.2});
-  return sim;
-}
-
 // Runs `steps` steps; returns their wall time [s].
 double timed_run(Simulation& sim, std::uint64_t steps) {
   const auto start = std::chrono::steady_clock::now();
@@ -38,7 +27,8 @@ TEST(StepTimings, EveryPartOfEveryStepIsCountedOnce) {
   const int before = omp_get_max_threads();
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    Simulation sim = stretched_cluster();
+    // 1100 monomers (five blocks of the contact pass): the list is rebuilt within 300 steps.
+    Simulation sim = fixtures::stretched_cluster(1100, 23);
     // The setup evaluated the forces once: no step yet, nothing timed.
     EXPECT_EQ(sim.timings().steps, 0u);
     EXPECT_EQ(sim.timings().total_s(), 0.0);
