@@ -388,8 +388,9 @@ Sym3 kinetic_tensor_of(const Particles& p, std::size_t first, std::size_t last) 
 // one block, the bits of one sum over all monomers). On several threads each thread sums the
 // blocks it owns in the contact pass, whose velocities its closing half kick just wrote:
 // summed on one thread, every step of a compression or a stretch pulled the other thread's
-// velocities into its cache, and the other thread's next drift then waited for them (the
-// N = 16384 compression's drift took 2.4x as long on two threads).
+// velocities into its cache, and the other thread's next drift then waited for them (on two
+// threads, the drift of the N = 16384 compression's first 20,000 steps took 2.4 s, 1.0 s
+// without that sum).
 Sym3 Simulation::kinetic_tensor() const {
   const std::size_t n = p_.size();
   const std::size_t nblocks = (n + kParticleBlock - 1) / kParticleBlock;
