@@ -275,11 +275,9 @@ void Simulation::step() {
 #pragma omp parallel num_threads(threads) reduction(| : bad, crossed) reduction(max : max_disp2)
   {
     const std::int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
-    // The contact pass's split where there is one for this team (the balancer's, which
-    // follows the threads' speeds), else an even one: either way the same bits.
-    const bool owned = owners_for_threads_ == nt && nt == threads;
-    const std::int64_t i_first = owned ? std::min<std::int64_t>(static_cast<std::int64_t>(owned_blocks_[t] * kParticleBlock), n) : n * t / nt;
-    const std::int64_t i_last = owned ? std::min<std::int64_t>(static_cast<std::int64_t>(owned_blocks_[t + 1] * kParticleBlock), n) : n * (t + 1) / nt;
+    const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
+    const std::int64_t i_first = std::min<std::int64_t>(static_cast<std::int64_t>(b_first * kParticleBlock), n);
+    const std::int64_t i_last = std::min<std::int64_t>(static_cast<std::int64_t>(b_last * kParticleBlock), n);
     // The kicks and the drift of this thread's monomers in one vectorised loop, which also
     // marks the few that crossed a face or moved by over half a box since the list's build.
     const UniformMonomer same = uniform_ ? UniformMonomer{inv_mass_[0], inv_inertia_[0], p_.radius[0]} : UniformMonomer{};
@@ -383,10 +381,17 @@ Sym3 kinetic_tensor_of(const Particles& p, std::size_t first, std::size_t last) 
 
 }  // namespace
 
+std::pair<std::size_t, std::size_t> Simulation::blocks_of_thread(std::size_t t, std::size_t nt) const {
+  const std::size_t nblocks = (p_.size() + kParticleBlock - 1) / kParticleBlock;
+  if (owners_for_threads_ == static_cast<int>(nt) && owned_blocks_.size() == nt + 1 && owned_blocks_.back() == nblocks)
+    return {owned_blocks_[t], owned_blocks_[t + 1]};
+  return {nblocks * t / nt, nblocks * (t + 1) / nt};
+}
+
 // sum_i m_i v_i v_i per block of the contact pass's kParticleBlock monomers, the blocks then
 // added in block order: a fixed order, so the same bits on any thread count (and, for up to
 // one block, the bits of one sum over all monomers). On several threads each thread sums the
-// blocks it owns in the contact pass, whose velocities its closing half kick just wrote:
+// blocks of blocks_of_thread(), whose velocities its closing half kick just wrote:
 // summed on one thread, every step of a compression or a stretch pulled the other thread's
 // velocities into its cache, and the other thread's next drift then waited for them (on two
 // threads, the drift of the N = 16384 compression's first 20,000 steps took 2.4 s, 1.0 s
@@ -401,10 +406,13 @@ Sym3 Simulation::kinetic_tensor() const {
       block[b] = kinetic_tensor_of(p_, b * kParticleBlock, std::min((b + 1) * kParticleBlock, n));
   };
   const int threads = thread_count();
-  if (threads > 1 && owners_for_threads_ == threads && owned_blocks_.back() == nblocks) {
+  if (threads > 1) {
 #pragma omp parallel num_threads(threads)
-    for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads())
-      sum_blocks(owned_blocks_[static_cast<std::size_t>(t)], owned_blocks_[static_cast<std::size_t>(t) + 1]);
+    {
+      const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(omp_get_thread_num()),
+                                                      static_cast<std::size_t>(omp_get_num_threads()));
+      sum_blocks(b_first, b_last);
+    }
   } else {
     sum_blocks(0, nblocks);
   }

@@ -7,6 +7,7 @@
 #include <array>
 #include <stdexcept>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "dustagg/box/periodic_box.hpp"
@@ -250,6 +251,11 @@ class Simulation {
   // gives shares of the pairs; then thread t takes the blocks that hold its share.
   void assign_owners(int threads);
   std::vector<std::size_t> split_blocks(int threads) const;  // the first block of each thread, plus the end
+  // The blocks [first, last) that thread t of a team of nt takes outside the contact pass (the
+  // drift, the stress's kinetic sum): the pass's own split where it is current for this team,
+  // so that each thread works on the monomers its closing half kick wrote, else an even split
+  // in blocks. Any split gives the same bits.
+  std::pair<std::size_t, std::size_t> blocks_of_thread(std::size_t t, std::size_t nt) const;
   int owners_for_threads_ = 0;  // 0: to be assigned
   std::vector<std::size_t> owned_blocks_;
   std::vector<double> thread_share_;
