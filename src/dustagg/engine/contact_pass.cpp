@@ -139,10 +139,32 @@ void Simulation::assign_owners(int threads) {
   for (std::size_t i = 0; i < n; ++i) owner_of[i] = owner(i);
   shared_.assign(n, 0);
   shared_particles_.clear();
-  for (const NeighborPair& pr : neighbors_.pairs())
+  const auto& pairs = neighbors_.pairs();
+  for (const NeighborPair& pr : pairs)
     if (owner_of[pr.i] != owner_of[pr.j]) shared_[pr.j] = 1;
+  // Where each shared particle is in shared_particles_, plus one.
+  shared_index_.resize(n);
+  std::uint32_t count = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (shared_[i]) shared_particles_.push_back(static_cast<std::uint32_t>(i));
+    if (shared_[i]) {
+      shared_particles_.push_back(static_cast<std::uint32_t>(i));
+      shared_index_[i] = ++count;
+    }
+  shared_pairs_start_.assign(shared_particles_.size() + 1, 0);
+  shared_pairs_.clear();
+  if (shared_particles_.empty()) return;
+  work_.resize(pairs.size());
+  for (const NeighborPair& pr : pairs) {
+    if (shared_[pr.i]) ++shared_pairs_start_[shared_index_[pr.i]];
+    if (shared_[pr.j]) ++shared_pairs_start_[shared_index_[pr.j]];
+  }
+  for (std::size_t s = 0; s < shared_particles_.size(); ++s) shared_pairs_start_[s + 1] += shared_pairs_start_[s];
+  shared_pairs_.resize(shared_pairs_start_.back());
+  std::vector<std::uint32_t> fill(shared_pairs_start_.begin(), shared_pairs_start_.end() - 1);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (shared_[pairs[k].i]) shared_pairs_[fill[shared_index_[pairs[k].i] - 1]++] = {static_cast<std::uint32_t>(k), 1};
+    if (shared_[pairs[k].j]) shared_pairs_[fill[shared_index_[pairs[k].j] - 1]++] = {static_cast<std::uint32_t>(k), 0};
+  }
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {
@@ -416,10 +438,10 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
     for (std::int64_t s = 0; s < n_shared; ++s) {
       const std::size_t i = shared_particles_[static_cast<std::size_t>(s)];
       Vec3 f, t;
-      for (std::uint32_t e = pairs_of_start_[i]; e < pairs_of_start_[i + 1]; ++e) {
-        const PairWork& w = work_[pairs_of_[e].pair];
+      for (std::uint32_t e = shared_pairs_start_[static_cast<std::size_t>(s)]; e < shared_pairs_start_[static_cast<std::size_t>(s) + 1]; ++e) {
+        const PairWork& w = work_[shared_pairs_[e].pair];
         if (!w.active) continue;
-        if (pairs_of_[e].first) {
+        if (shared_pairs_[e].first) {
           f += w.force_on_1;
           t += w.torque_on_1;
         } else {

@@ -129,10 +129,13 @@ void Simulation::set_damping_kn(double k_n) {
 }
 
 void Simulation::rebuild_neighbors() {
-  const std::vector<NeighborPair> old_pairs = neighbors_.pairs();
-  const ContactTable old_contacts = std::move(contacts_);
+  // The table of before the build stays as the source of the carry-over (and its memory is
+  // reused by the next build's table, as the list reuses its own).
+  std::swap(contacts_, previous_contacts_);
   neighbors_.build(p_.x, box_, thread_count());
   const auto& pairs = neighbors_.pairs();
+  const auto& old_pairs = neighbors_.previous_pairs();
+  const ContactTable& old_contacts = previous_contacts_;
   contacts_.assign(pairs.size());
   // Both lists are sorted by (i, j): carry every contact over in one merge.
   std::size_t k = 0;
@@ -144,21 +147,7 @@ void Simulation::rebuild_neighbors() {
     contacts_.set_bonded(k, true);
     contacts_.set_state(k, old_contacts.state(o));
   }
-  // Per-particle lists of pairs, each in increasing pair order.
   const std::size_t n = p_.size();
-  pairs_of_start_.assign(n + 1, 0);
-  for (const auto& pr : pairs) {
-    ++pairs_of_start_[pr.i + 1];
-    ++pairs_of_start_[pr.j + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) pairs_of_start_[i + 1] += pairs_of_start_[i];
-  pairs_of_.resize(pairs_of_start_[n]);
-  std::vector<std::uint32_t> fill(pairs_of_start_.begin(), pairs_of_start_.end() - 1);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    pairs_of_[fill[pairs[k].i]++] = {static_cast<std::uint32_t>(k), 1};
-    pairs_of_[fill[pairs[k].j]++] = {static_cast<std::uint32_t>(k), 0};
-  }
-  work_.resize(pairs.size());
   owners_for_threads_ = 0;  // the pairs changed: assign_owners() again before the next pass
   const std::size_t nblocks = (n + kParticleBlock - 1) / kParticleBlock;
   block_begin_.resize(nblocks + 1);

@@ -189,6 +189,7 @@ class Simulation {
 
   VerletList neighbors_;
   ContactTable contacts_;  // parallel to neighbors_.pairs()
+  ContactTable previous_contacts_;  // parallel to neighbors_.previous_pairs(): the carry-over's source
 
   EnergyLedger ledger_;
   physics::ContactEnergy elastic_;
@@ -243,8 +244,10 @@ class Simulation {
   };
   struct PairRef { std::uint32_t pair; std::uint8_t first; };  // particle is pair.i (first) or pair.j
   std::vector<PairWork> work_;
-  std::vector<std::uint32_t> pairs_of_start_;  // CSR over particles, rebuilt with the list
-  std::vector<PairRef> pairs_of_;
+  // The pairs of each shared particle, in pair order (CSR over shared_particles_), with the
+  // ownership.
+  std::vector<std::uint32_t> shared_pairs_start_;
+  std::vector<PairRef> shared_pairs_;
   // Ownership for the thread count in use (assign_owners): thread t evaluates the pairs of
   // blocks [owned_blocks_[t], owned_blocks_[t + 1]); shared particles gather from slots.
   // The split is even in blocks until the balancer (balance_threads) or set_thread_shares
@@ -268,6 +271,7 @@ class Simulation {
   int passes_since_balance_ = 0;
   std::vector<std::uint8_t> shared_;
   std::vector<std::uint32_t> shared_particles_;
+  std::vector<std::uint32_t> shared_index_;  // a shared particle's place in shared_particles_, plus one
 };
 
 }  // namespace dustagg

@@ -14,6 +14,17 @@ VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin
 
 namespace {
 constexpr std::size_t kMaxCellsPerParticle = 32;
+
+// Counts into starts, in place. The running sum lives in a register: summed through memory,
+// each addition would wait for the store before it (a sparse box has up to 32 cells per
+// monomer to sum).
+void prefix_sum(std::vector<std::uint32_t>& a) {
+  std::uint32_t sum = 0;
+  for (std::uint32_t& e : a) {
+    sum += e;
+    e = sum;
+  }
+}
 }  // namespace
 
 void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads) {
@@ -39,36 +50,36 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
     return std::clamp(c, 0, nc[a] - 1);
   };
   auto cell_index = [&](int cx, int cy, int cz) {
-    return (static_cast<std::size_t>(cz) * nc[1] + cy) * nc[0] + cx;
+    return (static_cast<std::uint32_t>(cz) * static_cast<std::uint32_t>(nc[1]) + static_cast<std::uint32_t>(cy)) *
+               static_cast<std::uint32_t>(nc[0]) +
+           static_cast<std::uint32_t>(cx);
   };
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cell_of_[i] = {cell_coord(x[i].x, 0), cell_coord(x[i].y, 1), cell_coord(x[i].z, 2)};
-  auto cell_of = [&](std::size_t i) { return cell_index(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2]); };
 
-  // Particles grouped by cell, each cell's members in increasing order, in O(N): a sparse
-  // box has up to kMaxCellsPerParticle cells per monomer, so nothing here runs over all cells.
-  // cells_ is all zeros between builds (only the occupied cells are set, and reset at the
-  // end), so it is cleared only when it grows or when a build did not finish.
-  if (cells_.size() < ncells || !cells_clean_) cells_.assign(std::max(ncells, cells_.size()), CellRange{});
-  cells_clean_ = false;
-  for (std::size_t i = 0; i < n; ++i) ++cells_[cell_of(i)].end;  // the counts
-  // Each cell gets its range where its first member comes, from its count; `end` then fills
-  // it. Ranges are 1-based (begin 0 is an empty cell).
-  cell_members_.resize(n);
-  std::uint32_t next = 1;
-  for (std::size_t i = 0; i < n; ++i) {
-    CellRange& c = cells_[cell_of(i)];
-    if (c.begin == 0) {
-      c.begin = next;
-      next += c.end;
-      c.end = c.begin;
+  // The particles sorted by cell index (a counting sort; each cell's members in increasing
+  // order), with their positions copied into that order: a row of cells along x is then one
+  // contiguous range of candidates, read in sequence.
+  cell_start_.assign(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_index(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2]) + 1];
+  prefix_sum(cell_start_);
+  sorted_id_.resize(n);
+  sorted_x_.resize(n);
+  {
+    std::vector<std::uint32_t>& fill = sort_fill_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t m = fill[cell_index(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2])]++;
+      sorted_id_[m] = static_cast<std::uint32_t>(i);
+      sorted_x_[m] = x[i];
     }
-    cell_members_[c.end++ - 1] = static_cast<std::uint32_t>(i);
   }
 
-  // Each particle looks at the distinct cells within one cell of its own: 3 per axis when the
-  // axis has three cells or more, else all of the axis's 1 or 2 (so no pair is seen twice
-  // from one side). The wrap is a comparison, not a modulo.
+  // The distinct cells within one cell of a particle's own: 3 per axis when the axis has
+  // three cells or more, else all of the axis's 1 or 2. The wrap is a comparison, not a
+  // modulo. Each pair of cells is searched once, from the one with the smaller index (the
+  // relation "within one cell" is symmetric), and a cell with itself once per particle, for
+  // the partners after it: every pair is found once.
   auto axis_cells = [&](int c, int a, std::array<int, 3>& out) {
     if (nc[a] >= 3) {
       out = {c == 0 ? nc[a] - 1 : c - 1, c, c + 1 == nc[a] ? 0 : c + 1};
@@ -77,38 +88,87 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
     out = {0, 1, 0};
     return nc[a];
   };
-  // The particles in contiguous ranges, one per thread. Each particle's partners are sorted
-  // on their own, so the ranges joined in order are sorted by (i, j): the same list on any
-  // number of threads.
+  // Along x the cells of a row are consecutive in the sorted order: the cells of a row above
+  // one's own (a larger index) in one range, or two where the row wraps; in one's own row the
+  // cells after one's own.
+  auto row_ranges = [&](int cx, bool own_row, std::array<std::array<int, 2>, 2>& out) {  // x-cell ranges [first, last)
+    std::array<int, 3> cells;
+    const int k = axis_cells(cx, 0, cells);
+    int ranges = 0;
+    for (int c = 0; c < k; ++c) {
+      if (own_row && cells[c] <= cx) continue;
+      if (ranges > 0 && out[ranges - 1][1] == cells[c]) {
+        ++out[ranges - 1][1];
+        continue;
+      }
+      out[ranges++] = {cells[c], cells[c] + 1};
+    }
+    if (ranges == 2 && out[1][1] == out[0][0]) {  // the wrapped cell comes first in memory: join
+      out[0][0] = out[1][0];
+      ranges = 1;
+    }
+    return ranges;
+  };
+  // The particles in the sorted order, in one contiguous range per thread, each with the
+  // pairs it finds as (smaller index, larger index) in any order; then all are sorted into
+  // (i, j) order by a counting sort on i: the same list on any number of threads. In the
+  // sorted order the members of a cell come one after the other: they share the ranges they
+  // search, and the ranges stay in the cache from one cell to the next.
   threads = std::max(1, threads);
   thread_pairs_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
     std::vector<NeighborPair>& out = thread_pairs_[static_cast<std::size_t>(t)];
     out.clear();
-    const std::size_t i_first = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-    const std::size_t i_last = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
-    for (std::size_t i = i_first; i < i_last; ++i) {
-      std::array<int, 3> cx, cy, cz;
-      const int nx = axis_cells(cell_of_[i][0], 0, cx), ny = axis_cells(cell_of_[i][1], 1, cy), nz = axis_cells(cell_of_[i][2], 2, cz);
-      const std::size_t first = out.size();
-      for (int a = 0; a < nz; ++a)
-        for (int b = 0; b < ny; ++b)
-          for (int c = 0; c < nx; ++c) {
-            const CellRange cell = cells_[cell_index(cx[c], cy[b], cz[a])];
-            for (std::uint32_t m = cell.begin; m < cell.end; ++m) {
-              const std::uint32_t j = cell_members_[m - 1];
-              if (j <= i) continue;
-              if (norm2(box.minimum_image(x[i] - x[j]).dr) < range2) out.push_back({static_cast<std::uint32_t>(i), j});
-            }
+    const std::size_t m_begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    const std::size_t m_end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+    std::array<std::array<std::uint32_t, 2>, 18> ranges;  // the cell's ranges of sorted places
+    int nranges = 0;
+    std::uint32_t cell = 0, cell_end = 0;
+    for (std::size_t m = m_begin; m < m_end; ++m) {
+      const std::uint32_t i = sorted_id_[m];
+      if (m == m_begin || m >= cell_end) {  // the first member of a cell (in this thread)
+        const auto [cx, cy, cz] = cell_of_[i];
+        cell = cell_index(cx, cy, cz);
+        cell_end = cell_start_[cell + 1];
+        std::array<int, 3> ys, zs;
+        const int ny = axis_cells(cy, 1, ys), nz = axis_cells(cz, 2, zs);
+        const std::uint32_t own_row = cell_index(0, cy, cz);
+        nranges = 0;
+        for (int a = 0; a < nz; ++a)
+          for (int b = 0; b < ny; ++b) {
+            const std::uint32_t row = cell_index(0, ys[b], zs[a]);
+            if (row < own_row) continue;
+            std::array<std::array<int, 2>, 2> xr;
+            const int nr = row_ranges(cx, row == own_row, xr);
+            for (int r = 0; r < nr; ++r) ranges[nranges++] = {cell_start_[row + xr[r][0]], cell_start_[row + xr[r][1]]};
           }
-      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());  // a handful (std::sort takes so few by insertion)
+      }
+      const Vec3 xi = sorted_x_[m];
+      auto search = [&](std::uint32_t k_first, std::uint32_t k_last) {
+        for (std::uint32_t k = k_first; k < k_last; ++k)
+          if (norm2(box.minimum_image(xi - sorted_x_[k]).dr) < range2) {
+            const std::uint32_t j = sorted_id_[k];
+            out.push_back({std::min(i, j), std::max(i, j)});
+          }
+      };
+      search(static_cast<std::uint32_t>(m) + 1, cell_end);  // the partners after it in its own cell
+      for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1]);
     }
   }
-  for (std::size_t i = 0; i < n; ++i) cells_[cell_of(i)] = CellRange{};
-  cells_clean_ = true;
-  pairs_.clear();
-  for (const auto& part : thread_pairs_) pairs_.insert(pairs_.end(), part.begin(), part.end());
+  // The counting sort: rows by i, then each row's few partners by j.
+  std::vector<std::uint32_t>& row_start = sort_fill_;
+  row_start.assign(n + 1, 0);
+  for (const auto& part : thread_pairs_)
+    for (const NeighborPair& pr : part) ++row_start[pr.i + 1];
+  prefix_sum(row_start);
+  previous_pairs_.swap(pairs_);
+  pairs_.resize(row_start[n]);
+  for (const auto& part : thread_pairs_)
+    for (const NeighborPair& pr : part) pairs_[row_start[pr.i]++] = pr;
+  // row_start[i] is now where row i + 1 begins.
+  for (std::size_t i = 0, begin = 0; i < n; begin = row_start[i++])
+    std::sort(pairs_.begin() + static_cast<std::ptrdiff_t>(begin), pairs_.begin() + static_cast<std::ptrdiff_t>(row_start[i]));
   x_at_build_ = x;
   length_at_build_ = L;
   ++builds_;

@@ -1,7 +1,8 @@
 // Verlet neighbour list with a skin, built through a cell grid: O(N) per build and O(N)
-// memory, also in a sparse box (only the occupied cells are touched, and cells grow beyond
-// cutoff + skin where there would be more than 32 per particle), valid in a box whose faces
-// move. A pair (i < j) is listed when its minimum-image distance is below
+// memory, also in a sparse box (cells grow beyond cutoff + skin where there would be more
+// than 32 per particle), valid in a box whose faces move. The build sorts the particles by
+// cell and searches each pair of neighbouring cells once, a row of cells along x as one range
+// (docs/performance.md, "What changed in session 20"). A pair (i < j) is listed when its minimum-image distance is below
 // cutoff + skin at build time; the list stays valid while
 //     2 max_i |displacement_i| + |L - L_build| < skin,
 // since no pair distance can then have shrunk by more than the skin (a box change moves an
@@ -39,23 +40,24 @@ class VerletList {
   bool exceeds_skin(double max_displacement2, const PeriodicBox& box) const;
 
   const std::vector<NeighborPair>& pairs() const { return pairs_; }
+  // The list before the last build (empty before the second): what per-pair state is carried
+  // over from.
+  const std::vector<NeighborPair>& previous_pairs() const { return previous_pairs_; }
   double cutoff() const { return cutoff_; }
   double skin() const { return skin_; }
   std::uint64_t build_count() const { return builds_; }
 
  private:
   double cutoff_ = 0.0, skin_ = 0.0;
-  std::vector<NeighborPair> pairs_;
+  std::vector<NeighborPair> pairs_, previous_pairs_;
   std::vector<Vec3> x_at_build_;
   Vec3 length_at_build_;
   std::uint64_t builds_ = 0;
   // Scratch for the cell grid, kept to avoid reallocation.
-  struct CellRange {
-    std::uint32_t begin = 0, end = 0;  // its members: cell_members_[begin - 1 .. end - 1)
-  };
-  std::vector<CellRange> cells_;            // by cell index; all zeros between builds
-  bool cells_clean_ = true;
-  std::vector<std::uint32_t> cell_members_;  // particles grouped by cell
+  std::vector<std::uint32_t> cell_start_;    // by cell index: its members are sorted_*[start[c], start[c + 1])
+  std::vector<std::uint32_t> sort_fill_;     // the counting sorts' next free place per cell, then per row of pairs
+  std::vector<std::uint32_t> sorted_id_;     // the particles sorted by cell (each cell's in increasing order)
+  std::vector<Vec3> sorted_x_;               // their positions, in that order
   std::vector<std::array<int, 3>> cell_of_;  // each particle's cell coordinates
   std::vector<std::vector<NeighborPair>> thread_pairs_;  // each thread's range of the list
 };
