@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace dustagg {
 
 VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin_(skin_m) {
@@ -55,24 +57,22 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
            static_cast<std::uint32_t>(cx);
   };
   cell_of_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) cell_of_[i] = {cell_coord(x[i].x, 0), cell_coord(x[i].y, 1), cell_coord(x[i].z, 2)};
+  for (std::size_t i = 0; i < n; ++i) cell_of_[i] = cell_index(cell_coord(x[i].x, 0), cell_coord(x[i].y, 1), cell_coord(x[i].z, 2));
 
   // The particles sorted by cell index (a counting sort; each cell's members in increasing
   // order), with their positions copied into that order: a row of cells along x is then one
-  // contiguous range of candidates, read in sequence.
-  cell_start_.assign(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_index(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2]) + 1];
+  // contiguous range of candidates, read in sequence. Cell c's count goes to c + 2, so that
+  // after the sums entry c + 1 is where c starts, and after the placement (which advances it)
+  // where c + 1 starts: cell_start_[c] is then where cell c begins.
+  cell_start_.assign(ncells + 2, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 2];
   prefix_sum(cell_start_);
   sorted_id_.resize(n);
   sorted_x_.resize(n);
-  {
-    std::vector<std::uint32_t>& fill = sort_fill_;
-    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t m = fill[cell_index(cell_of_[i][0], cell_of_[i][1], cell_of_[i][2])]++;
-      sorted_id_[m] = static_cast<std::uint32_t>(i);
-      sorted_x_[m] = x[i];
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t m = cell_start_[cell_of_[i] + 1]++;
+    sorted_id_[m] = static_cast<std::uint32_t>(i);
+    sorted_x_[m] = x[i];
   }
 
   // The distinct cells within one cell of a particle's own: 3 per axis when the axis has
@@ -109,55 +109,68 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
     }
     return ranges;
   };
-  // The particles in the sorted order, in one contiguous range per thread, each with the
-  // pairs it finds as (smaller index, larger index) in any order; then all are sorted into
-  // (i, j) order by a counting sort on i: the same list on any number of threads. In the
-  // sorted order the members of a cell come one after the other: they share the ranges they
+  // The particles in the sorted order, in chunks that the threads take as they come free
+  // (the work per particle varies with the local density), each thread with the pairs it
+  // finds as (smaller index, larger index) in any order; then all are sorted into (i, j)
+  // order by a counting sort on i: the same list on any number of threads. In the sorted
+  // order the members of a cell come one after the other: they share the ranges they
   // search, and the ranges stay in the cache from one cell to the next.
   threads = std::max(1, threads);
   thread_pairs_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-  for (int t = 0; t < threads; ++t) {
-    std::vector<NeighborPair>& out = thread_pairs_[static_cast<std::size_t>(t)];
-    out.clear();
-    const std::size_t m_begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-    const std::size_t m_end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
-    std::array<std::array<std::uint32_t, 2>, 18> ranges;  // the cell's ranges of sorted places
-    int nranges = 0;
-    std::uint32_t cell = 0, cell_end = 0;
-    for (std::size_t m = m_begin; m < m_end; ++m) {
-      const std::uint32_t i = sorted_id_[m];
-      if (m == m_begin || m >= cell_end) {  // the first member of a cell (in this thread)
-        const auto [cx, cy, cz] = cell_of_[i];
-        cell = cell_index(cx, cy, cz);
-        cell_end = cell_start_[cell + 1];
-        std::array<int, 3> ys, zs;
-        const int ny = axis_cells(cy, 1, ys), nz = axis_cells(cz, 2, zs);
-        const std::uint32_t own_row = cell_index(0, cy, cz);
-        nranges = 0;
-        for (int a = 0; a < nz; ++a)
-          for (int b = 0; b < ny; ++b) {
-            const std::uint32_t row = cell_index(0, ys[b], zs[a]);
-            if (row < own_row) continue;
-            std::array<std::array<int, 2>, 2> xr;
-            const int nr = row_ranges(cx, row == own_row, xr);
-            for (int r = 0; r < nr; ++r) ranges[nranges++] = {cell_start_[row + xr[r][0]], cell_start_[row + xr[r][1]]};
-          }
+  for (auto& part : thread_pairs_) part.clear();  // the team may come smaller than asked
+  constexpr std::size_t kChunk = 512;
+  const std::int64_t chunks = static_cast<std::int64_t>((n + kChunk - 1) / kChunk);
+#pragma omp parallel num_threads(threads)
+  {
+    // A vector of this thread's own while it grows (its capacity kept from build to build):
+    // the vectors' headers in thread_pairs_ share a cache line, which each push_back would
+    // pull from the other core.
+    std::vector<NeighborPair> out;
+    out.swap(thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())]);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+      const std::size_t m_begin = static_cast<std::size_t>(chunk) * kChunk;
+      const std::size_t m_end = std::min(m_begin + kChunk, n);
+      std::array<std::array<std::uint32_t, 2>, 18> ranges;  // the cell's ranges of sorted places
+      int nranges = 0;
+      std::uint32_t cell_end = 0;
+      for (std::size_t m = m_begin; m < m_end; ++m) {
+        const std::uint32_t i = sorted_id_[m];
+        if (m == m_begin || m >= cell_end) {  // the first member of a cell (in this chunk)
+          const std::uint32_t cell = cell_of_[i];
+          const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nc[0]));
+          const int cy = static_cast<int>(cell / static_cast<std::uint32_t>(nc[0]) % static_cast<std::uint32_t>(nc[1]));
+          const int cz = static_cast<int>(cell / static_cast<std::uint32_t>(nc[0]) / static_cast<std::uint32_t>(nc[1]));
+          cell_end = cell_start_[cell + 1];
+          std::array<int, 3> ys, zs;
+          const int ny = axis_cells(cy, 1, ys), nz = axis_cells(cz, 2, zs);
+          const std::uint32_t own_row = cell_index(0, cy, cz);
+          nranges = 0;
+          for (int a = 0; a < nz; ++a)
+            for (int b = 0; b < ny; ++b) {
+              const std::uint32_t row = cell_index(0, ys[b], zs[a]);
+              if (row < own_row) continue;
+              std::array<std::array<int, 2>, 2> xr;
+              const int nr = row_ranges(cx, row == own_row, xr);
+              for (int r = 0; r < nr; ++r) ranges[nranges++] = {cell_start_[row + xr[r][0]], cell_start_[row + xr[r][1]]};
+            }
+        }
+        const Vec3 xi = sorted_x_[m];
+        auto search = [&](std::uint32_t k_first, std::uint32_t k_last) {
+          for (std::uint32_t k = k_first; k < k_last; ++k)
+            if (norm2(box.minimum_image(xi - sorted_x_[k]).dr) < range2) {
+              const std::uint32_t j = sorted_id_[k];
+              out.push_back({std::min(i, j), std::max(i, j)});
+            }
+        };
+        search(static_cast<std::uint32_t>(m) + 1, cell_end);  // the partners after it in its own cell
+        for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1]);
       }
-      const Vec3 xi = sorted_x_[m];
-      auto search = [&](std::uint32_t k_first, std::uint32_t k_last) {
-        for (std::uint32_t k = k_first; k < k_last; ++k)
-          if (norm2(box.minimum_image(xi - sorted_x_[k]).dr) < range2) {
-            const std::uint32_t j = sorted_id_[k];
-            out.push_back({std::min(i, j), std::max(i, j)});
-          }
-      };
-      search(static_cast<std::uint32_t>(m) + 1, cell_end);  // the partners after it in its own cell
-      for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1]);
     }
+    out.swap(thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())]);
   }
   // The counting sort: rows by i, then each row's few partners by j.
-  std::vector<std::uint32_t>& row_start = sort_fill_;
+  std::vector<std::uint32_t>& row_start = row_start_;
   row_start.assign(n + 1, 0);
   for (const auto& part : thread_pairs_)
     for (const NeighborPair& pr : part) ++row_start[pr.i + 1];

@@ -55,10 +55,10 @@ class VerletList {
   std::uint64_t builds_ = 0;
   // Scratch for the cell grid, kept to avoid reallocation.
   std::vector<std::uint32_t> cell_start_;    // by cell index: its members are sorted_*[start[c], start[c + 1])
-  std::vector<std::uint32_t> sort_fill_;     // the counting sorts' next free place per cell, then per row of pairs
+  std::vector<std::uint32_t> row_start_;     // the pairs' counting sort: where each particle's row begins
   std::vector<std::uint32_t> sorted_id_;     // the particles sorted by cell (each cell's in increasing order)
   std::vector<Vec3> sorted_x_;               // their positions, in that order
-  std::vector<std::array<int, 3>> cell_of_;  // each particle's cell coordinates
+  std::vector<std::uint32_t> cell_of_;       // each particle's cell index
   std::vector<std::vector<NeighborPair>> thread_pairs_;  // each thread's range of the list
 };
 
