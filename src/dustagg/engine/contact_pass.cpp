@@ -150,6 +150,8 @@ void Simulation::assign_owners(int threads) {
       shared_particles_.push_back(static_cast<std::uint32_t>(i));
       shared_index_[i] = ++count;
     }
+  // For phase 2, each shared particle's pairs in pair order (a CSR over shared_particles_),
+  // and slots for the pairs' forces. One thread shares nothing and needs neither.
   shared_pairs_start_.assign(shared_particles_.size() + 1, 0);
   shared_pairs_.clear();
   if (shared_particles_.empty()) return;
