@@ -156,7 +156,7 @@ nlohmann::ordered_json timing_json(const StepTimings& t, double wall_s) {
   j["drift_s"] = t.drift_s;
   j["neighbor_s"] = t.neighbor_s;
   j["shared_gather_s"] = t.shared_gather_s;
-  j["other_s"] = std::max(0.0, wall_s - t.total_s());
+  j["other_s"] = t.other_s(wall_s);
   j["thread_busy_s"] = t.thread_busy_s;
   j["slowest_thread_busy_s"] = t.slowest_thread_busy_s;
   j["thread_imbalance"] = t.thread_imbalance();
@@ -171,7 +171,7 @@ std::string timing_line(const StepTimings& t, double wall_s) {
                 "timing: contact pass %.1f%%, drift %.1f%%, neighbour rebuilds %.1f%%, shared-monomer gather %.1f%%, other %.1f%% "
                 "of %.3g s (%llu steps)",
                 100.0 * t.contact_pass_s / w, 100.0 * t.drift_s / w, 100.0 * t.neighbor_s / w, 100.0 * t.shared_gather_s / w,
-                100.0 * std::max(0.0, wall_s - t.total_s()) / w, wall_s, static_cast<unsigned long long>(t.steps));
+                100.0 * t.other_s(wall_s) / w, wall_s, static_cast<unsigned long long>(t.steps));
   std::string line = buf;
   if (t.thread_busy_s.size() > 1) {
     // Of the contact pass: the waits for the slowest thread, and the team's start and end.

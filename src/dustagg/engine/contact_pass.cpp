@@ -6,6 +6,7 @@
 #include <cmath>
 #include <omp.h>
 
+#include "dustagg/core/prefix_sum.hpp"
 #include "dustagg/engine/simulation.hpp"
 #include "dustagg/physics/contact_step.hpp"
 #include "dustagg/physics/jkr.hpp"
@@ -160,7 +161,7 @@ void Simulation::assign_owners(int threads) {
     if (shared_[pr.i]) ++shared_pairs_start_[shared_index_[pr.i]];
     if (shared_[pr.j]) ++shared_pairs_start_[shared_index_[pr.j]];
   }
-  for (std::size_t s = 0; s < shared_particles_.size(); ++s) shared_pairs_start_[s + 1] += shared_pairs_start_[s];
+  prefix_sum(shared_pairs_start_);
   shared_pairs_.resize(shared_pairs_start_.back());
   std::vector<std::uint32_t> fill(shared_pairs_start_.begin(), shared_pairs_start_.end() - 1);
   for (std::size_t k = 0; k < pairs.size(); ++k) {

@@ -26,6 +26,9 @@ struct StepTimings {
   double slowest_thread_busy_s = 0.0;
 
   double total_s() const { return drift_s + neighbor_s + contact_pass_s + shared_gather_s; }
+  // What a stretch of wall_s seconds spent outside the steps' parts: output, checks, the
+  // protocol's own work.
+  double other_s(double wall_s) const { return wall_s > total_s() ? wall_s - total_s() : 0.0; }
   double mean_thread_busy_s() const {
     double sum = 0.0;
     for (double s : thread_busy_s) sum += s;

@@ -7,6 +7,8 @@
 
 #include <omp.h>
 
+#include "dustagg/core/prefix_sum.hpp"
+
 namespace dustagg {
 
 VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin_(skin_m) {
@@ -16,17 +18,6 @@ VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin
 
 namespace {
 constexpr std::size_t kMaxCellsPerParticle = 32;
-
-// Counts into starts, in place. The running sum lives in a register: summed through memory,
-// each addition would wait for the store before it (a sparse box has up to 32 cells per
-// monomer to sum).
-void prefix_sum(std::vector<std::uint32_t>& a) {
-  std::uint32_t sum = 0;
-  for (std::uint32_t& e : a) {
-    sum += e;
-    e = sum;
-  }
-}
 }  // namespace
 
 void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads) {
