@@ -9,13 +9,23 @@
 //   build/bench/dustagg_ab N VARIANT [TURNS=400] [STEPS_PER_TURN=20]
 //
 // VARIANT (A against B): "none" (the same settings twice: the method's own bias), "threads"
-// (1 thread against 2), "balance" (2 threads, the even split against the balancer's), "batch" (batch_contact_pass off against on), "prefetch" (the second
+// (1 thread against 2), "scaling" (below), "balance" (2 threads, the even split against the balancer's), "batch" (batch_contact_pass off against on), "prefetch" (the second
 // monomers' prefetch never against always; the other variants use the default). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
 // both speeds, the speed ratio B/A (the geometric mean of the two copies' medians of the
 // per-pair ratios) with the quartiles, and the ratio of the total times. The network
 // (bench/data/aggN.xyz from bench/make_networks.sh, or DUSTAGG_BENCH_DATA) in Morton order,
 // stretched along x, its stress evaluated every step as the stretch does.
+//
+// "scaling" sets two threads against what this machine gives two jobs that share nothing. Each
+// round steps each copy alone on one thread, then each on two threads, then both copies at
+// once, each on one thread of its own (two independent runs, on the two cores). The first is
+// the one-thread speed, the second the two-thread speed; the third, as the combined speed of
+// the two copies over the one-thread speed, is the machine's own two-core ratio at that
+// moment: this VM's varies from 1.4 to 1.95 within minutes (docs/performance.md, "What
+// changed in session 21"), and so does what two threads can give. Prints the medians of the
+// per-round ratios: two threads over one, the machine's two-core ratio, and their quotient,
+// the share of the machine's two cores that two threads turn into speed.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -75,6 +85,20 @@ double seconds_for(Simulation& sim, int copy, int steps, const Variant& v) {
   return sink == sink ? seconds : -seconds;  // (keeps the stress from being optimised away)
 }
 
+// Both copies at once, each on one thread of its own (two jobs that share nothing but the
+// machine): the seconds until both are done.
+double seconds_for_both_alone(Simulation (&sims)[2], int steps, const Variant& one_thread) {
+  const auto t0 = std::chrono::steady_clock::now();
+  double sink = 0.0;
+#pragma omp parallel num_threads(2) reduction(+ : sink)
+  {
+    const int c = omp_get_thread_num();
+    if (omp_get_num_threads() == 2) sink += seconds_for(sims[c], c, steps, one_thread);  // sets this thread's own count to 1
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sink > 0.0 ? seconds : -seconds;
+}
+
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
@@ -85,9 +109,53 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
+// The two copies must end on the same bits: no variant may change a result.
+int check_same_trajectory(const Simulation (&sims)[2]) {
+  const Particles& p0 = sims[0].particles();
+  const Particles& p1 = sims[1].particles();
+  if (std::memcmp(p0.x.data(), p1.x.data(), p0.x.size() * sizeof(Vec3)) != 0 ||
+      std::memcmp(p0.v.data(), p1.v.data(), p0.v.size() * sizeof(Vec3)) != 0) {
+    std::printf("the two copies' trajectories differ: a variant changed a result\n");
+    return 1;
+  }
+  return 0;
+}
+
+// The "scaling" rounds (top of the file). Every copy steps 3 turns a round, so both stay on
+// the same trajectory.
+int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Variant& one, const Variant& two) {
+  std::vector<double> threads_ratio, machine_ratio, share;
+  double total_one = 0.0, total_two = 0.0, total_both = 0.0;
+  for (int r = 0; r < rounds; ++r) {
+    // The order within a round turns over every round, so that no kind always follows another.
+    double t_one = 0.0, t_two = 0.0, t_both = 0.0;
+    auto singles = [&] { for (int c = 0; c < 2; ++c) t_one += seconds_for(sims[c], c, steps, one); };
+    auto pairs = [&] { for (int c = 0; c < 2; ++c) t_two += seconds_for(sims[c], c, steps, two); };
+    if (r % 2 == 0) { singles(); pairs(); t_both = seconds_for_both_alone(sims, steps, one); }
+    else { t_both = seconds_for_both_alone(sims, steps, one); pairs(); singles(); }
+    total_one += t_one;
+    total_two += t_two;
+    total_both += t_both;
+    threads_ratio.push_back(t_one / t_two);           // both over the same 2 x steps
+    machine_ratio.push_back(t_one / t_both);          // 2 x steps alone against 2 x steps at once
+    share.push_back(threads_ratio.back() / machine_ratio.back());
+  }
+  const double ps = 2.0 * static_cast<double>(n) * steps * rounds;
+  std::printf("N = %d, scaling, %d rounds of %d steps per copy and kind\n", n, rounds, steps);
+  std::printf("one thread: %.3e particle-steps/s, two threads: %.3e, two independent one-thread runs at once: %.3e together\n",
+              ps / total_one, ps / total_two, ps / total_both);
+  std::printf("two threads / one thread: %.3f (quartiles %.3f-%.3f)\n", quantile(threads_ratio, 0.5),
+              quantile(threads_ratio, 0.25), quantile(threads_ratio, 0.75));
+  std::printf("the machine's two-core ratio (two independent runs at once / one alone): %.3f (quartiles %.3f-%.3f)\n",
+              quantile(machine_ratio, 0.5), quantile(machine_ratio, 0.25), quantile(machine_ratio, 0.75));
+  std::printf("share of the machine's two cores that two threads give: %.3f (quartiles %.3f-%.3f)\n", quantile(share, 0.5),
+              quantile(share, 0.25), quantile(share, 0.75));
+  return check_same_trajectory(sims);
+}
+
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|balance|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -99,7 +167,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   Variant a, b;
-  if (variant == "threads") {
+  const bool scaling = variant == "scaling";
+  if (variant == "threads" || scaling) {
     b.threads = 2;
   } else if (variant == "batch") {
     a.batch = false;
@@ -110,7 +179,7 @@ int main(int argc, char** argv) {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, balance, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::network_settings();
@@ -121,6 +190,8 @@ int main(int argc, char** argv) {
   // by a few per cent, and the swap cancels that.
   Simulation sims[2] = {load(n, s), load(n, s)};
   for (int c = 0; c < 2; ++c) seconds_for(sims[c], c, 200, a);  // past the first snap-in transient
+
+  if (scaling) return report_scaling(sims, n, turns, steps, a, b);
 
   std::vector<double> ratio[2];  // speed B / speed A per pair of turns, by which copy ran A
   double total_a = 0.0, total_b = 0.0;
@@ -149,12 +220,5 @@ int main(int argc, char** argv) {
   std::printf("speed B / A: %.3f (geometric mean of the two copies' medians, %.3f and %.3f; quartiles of all "
               "pairs %.3f-%.3f), total times %.3f\n",
               std::sqrt(m0 * m1), m0, m1, quantile(all, 0.25), quantile(all, 0.75), total_a / total_b);
-  const Particles& p0 = sims[0].particles();
-  const Particles& p1 = sims[1].particles();
-  if (std::memcmp(p0.x.data(), p1.x.data(), p0.x.size() * sizeof(Vec3)) != 0 ||
-      std::memcmp(p0.v.data(), p1.v.data(), p0.v.size() * sizeof(Vec3)) != 0) {
-    std::printf("the two copies' trajectories differ: a variant changed a result\n");
-    return 1;
-  }
-  return 0;
+  return check_same_trajectory(sims);
 }
