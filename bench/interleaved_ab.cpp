@@ -22,7 +22,7 @@
 // once, each on one thread of its own (two independent runs, on the two cores). The first is
 // the one-thread speed, the second the two-thread speed; the third, as the combined speed of
 // the two copies over the one-thread speed, is the machine's own two-core ratio at that
-// moment: this VM's varies from 1.4 to 1.95 within minutes (docs/performance.md, "What
+// moment: this VM's varies from about 1.5 to 2.0 within minutes (docs/performance.md, "What
 // changed in session 21"), and so does what two threads can give. Prints the medians of the
 // per-round ratios: two threads over one, the machine's two-core ratio, and their quotient,
 // the share of the machine's two cores that two threads turn into speed.
@@ -90,10 +90,16 @@ double seconds_for(Simulation& sim, int copy, int steps, const Variant& v) {
 double seconds_for_both_alone(Simulation (&sims)[2], int steps, const Variant& one_thread) {
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
+  int team = 0;
 #pragma omp parallel num_threads(2) reduction(+ : sink)
   {
     const int c = omp_get_thread_num();
+    if (c == 0) team = omp_get_num_threads();
     if (omp_get_num_threads() == 2) sink += seconds_for(sims[c], c, steps, one_thread);  // sets this thread's own count to 1
+  }
+  if (team != 2) {
+    std::fprintf(stderr, "dustagg_ab scaling: needs a team of two threads (OpenMP gave %d)\n", team);
+    std::exit(2);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sink > 0.0 ? seconds : -seconds;
@@ -106,8 +112,6 @@ double quantile(std::vector<double> v, double q) {
   const std::size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
-
-}  // namespace
 
 // The two copies must end on the same bits: no variant may change a result.
 int check_same_trajectory(const Simulation (&sims)[2]) {
@@ -152,6 +156,8 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
               quantile(share, 0.25), quantile(share, 0.75));
   return check_same_trajectory(sims);
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {

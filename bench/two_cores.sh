@@ -9,7 +9,7 @@
 # the per-repetition ratios: two threads over one; the machine's two-core ratio (the two
 # independent jobs' speeds added, over the speed of one alone); and their quotient, the share
 # of the machine's two cores that two threads turn into speed. On these VMs the machine's own
-# ratio moves between about 1.4 and 2.0 within minutes (docs/performance.md, "What changed in
+# ratio moves between about 1.5 and 2.0 within minutes (docs/performance.md, "What changed in
 # session 21"), and the two-thread speed-up with it: only the two read side by side compare.
 #   Usage: bench/two_cores.sh CONFIG [REPS=3] [BINARY=build/dustagg]
 #   e.g.   bench/two_cores.sh bench/fiducial_compression_start.toml 3
