@@ -9,8 +9,10 @@
 //   build/bench/dustagg_ab N VARIANT [TURNS=400] [STEPS_PER_TURN=20]
 //
 // VARIANT (A against B): "none" (the same settings twice: the method's own bias), "threads"
-// (1 thread against 2), "scaling" (below), "balance" (2 threads, the even split against the balancer's), "batch" (batch_contact_pass off against on), "prefetch" (the second
-// monomers' prefetch never against always; the other variants use the default). None of
+// (1 thread against 2), "scaling" (below), "balance" (2 threads, the even split against the
+// balancer's), "region" (2 threads, three parallel regions a step against one), "batch"
+// (batch_contact_pass off against on), "prefetch" (the second monomers' prefetch never
+// against always; the other variants use the default). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
 // both speeds, the speed ratio B/A (the geometric mean of the two copies' medians of the
 // per-pair ratios) with the quartiles, and the ratio of the total times. The network
@@ -49,6 +51,7 @@ struct Variant {
   bool batch = true;
   std::size_t prefetch_from = SimulationSettings{}.prefetch_second_monomers_from;  // the default
   bool balance = SimulationSettings{}.balance_threads;
+  bool one_region = SimulationSettings{}.one_region_per_step;
 };
 
 // The threads' split each copy's balanced turns ended with: its next balanced turn goes on
@@ -72,7 +75,7 @@ Simulation load(int n, const SimulationSettings& s) {
 
 double seconds_for(Simulation& sim, int copy, int steps, const Variant& v) {
   omp_set_num_threads(v.threads);
-  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance);
+  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region);
   sim.set_thread_shares(v.balance ? balanced_split[copy] : std::vector<double>{});
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
@@ -161,7 +164,7 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -181,11 +184,15 @@ int main(int argc, char** argv) {
   } else if (variant == "balance") {
     a.threads = b.threads = 2;
     a.balance = false;
+  } else if (variant == "region") {
+    a.threads = b.threads = 2;
+    a.one_region = false;
+    b.one_region = true;
   } else if (variant == "prefetch") {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::network_settings();

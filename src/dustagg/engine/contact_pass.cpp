@@ -262,8 +262,7 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
   if (m > 0) physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
 }
 
-void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, double timed_from) {
-  const auto& pairs = neighbors_.pairs();
+Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed) {
   const int threads = thread_count();
   // The balancer moves the split between passes, never within one (phase 2 reads the slots
   // that phase 1's split wrote).
@@ -271,7 +270,6 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
   // Only a step's pass is timed (the setup's passes are no steps). Each thread's busy time
   // takes two clock readings of its own, so only where there are several threads: a reading
   // costs about 40 ns on these VMs, and a step at N = 256 about 15 us.
-  const bool timed = timed_from >= 0.0;
   const bool time_threads = timed && threads > 1;
   if (timed && timings_.thread_busy_s.size() < static_cast<std::size_t>(threads)) timings_.thread_busy_s.resize(static_cast<std::size_t>(threads), 0.0);
   if (timed) pass_busy_s_.assign(static_cast<std::size_t>(threads), 0.0);
@@ -291,178 +289,191 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
   const bool use_batch = settings_.batch_contact_pass && !settings_.plain_contact_pass && n_species_ == 1;
   if (batches_.size() < 2 * static_cast<std::size_t>(threads)) batches_.resize(2 * static_cast<std::size_t>(threads));
 
-  // Phase 1, one range of blocks per thread: each pair adds its forces straight into the
-  // particles that only this thread touches (the same additions in the same pair order as on
-  // one thread) and into its slot where a shared particle needs it; each block sums its pairs'
-  // energies, losses and virial in pair order. As each block ends, its unshared particles get
-  // their closing half kick. On one thread nothing is shared: a plain scatter.
+  // Phase 1 (pass_blocks_of), one range of blocks per thread: each pair adds its forces
+  // straight into the particles that only this thread touches (the same additions in the same
+  // pair order as on one thread) and into its slot where a shared particle needs it; each
+  // block sums its pairs' energies, losses and virial in pair order. As each block ends, its
+  // unshared particles get their closing half kick. On one thread nothing is shared: a plain
+  // scatter.
   const std::size_t nblocks = block_begin_.size() - 1;
   block_sums_.resize(nblocks);
-#pragma omp parallel num_threads(threads)
-  for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
-    const double t_start = balance || time_threads ? omp_get_wtime() : 0.0;
-    const std::size_t b_first = owned_blocks_[static_cast<std::size_t>(t)];
-    const std::size_t b_last = owned_blocks_[static_cast<std::size_t>(t) + 1];
-    const std::size_t i_first = std::min(b_first * kParticleBlock, p_.size());
-    const std::size_t i_last = std::min(b_last * kParticleBlock, p_.size());
-    if (!forces_zeroed)
-      for (std::size_t i = i_first; i < i_last; ++i) {
-        p_.force[i] = Vec3{};
-        p_.torque[i] = Vec3{};
-      }
-    physics::BondedBatch& batch = batches_[2 * static_cast<std::size_t>(t)];
-    physics::BondedBatch& slips = batches_[2 * static_cast<std::size_t>(t) + 1];
-    if (use_batch)  // one species: every lane has the same radii
-      for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
-        batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
-    int slip_lane_of[physics::BondedBatch::kCapacity];
-    // The second monomer of a pair lies anywhere ahead along the Morton curve, and its data
-    // (read by the gather, then written by the scatter) are mostly out of L2 by then for
-    // N >~ 10^4: each pair fetches them into L2 for the pair one chunk ahead, so that the
-    // fetches are spread over the loop. (Written out in the loop, not in a lambda: GCC finds
-    // such a lambda free of side effects and drops the call.)
-    const std::size_t k_thread_end = block_begin_[b_last];
-    const bool prefetch = p_.size() >= settings_.prefetch_second_monomers_from;
-    for (std::size_t b = b_first; b < b_last; ++b) {
-      BlockSums sums{};
-      const std::size_t k_end = block_begin_[b + 1];
-      // In chunks of a batch's capacity: the bonded pairs of a chunk are stepped together
-      // (step_batch), then every pair of the chunk is summed in pair order as before.
-      for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
-        const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
-        if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
-        for (std::size_t k = k_chunk; k < k_chunk_end; ++k) {
-          if (prefetch && k + kPrefetchAhead < k_thread_end) {
-            const std::uint32_t j_ahead = pairs[k + kPrefetchAhead].j;
-            for (const Vec3* a : {&p_.x[j_ahead], &p_.v[j_ahead], &p_.omega[j_ahead]}) __builtin_prefetch(a, 0, 2);
-            for (const Vec3* a : {&p_.force[j_ahead], &p_.torque[j_ahead]}) __builtin_prefetch(a, 1, 2);
-          }
-          const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-          const bool shared_i = any_shared && shared_[i], shared_j = any_shared && shared_[j];
-          const bool slot = shared_i || shared_j;
-          // What a pair that holds a contact after this step adds, in this order.
-          auto add_active = [&](const Vec3& r, const Vec3& f, const Vec3& t1, const Vec3& t2,
-                                const physics::ContactEnergy& e, double damping_loss, double boundary_power) {
-            sums.lost.damping += damping_loss;
-            sums.boundary_power += boundary_power;
-            sums.energy.normal += e.normal;
-            sums.energy.sliding += e.sliding;
-            sums.energy.rolling += e.rolling;
-            sums.energy.twisting += e.twisting;
-            sums.virial[0] += r.x * f.x;
-            sums.virial[1] += r.y * f.y;
-            sums.virial[2] += r.z * f.z;
-            sums.virial[3] += r.x * f.y;
-            sums.virial[4] += r.x * f.z;
-            sums.virial[5] += r.y * f.z;
-            if (!shared_i) {
-              p_.force[i] += f;
-              p_.torque[i] += t1;
-            }
-            if (!shared_j) {
-              p_.force[j] -= f;
-              p_.torque[j] += t2;
-            }
-            if (slot) {
-              PairWork& w = work_[k];
-              w.force_on_1 = f;
-              w.torque_on_1 = t1;
-              w.torque_on_2 = t2;
-            }
-          };
-          // A contact stepped by a batch: no losses but the rolling slip's (the one-contact path
-          // adds zeros for the others, which leaves sums of non-negative terms bit for bit as
-          // they are). Its state is in the table already.
-          auto take_lane = [&](const physics::BondedBatch& bb, int l, const std::array<int, 3>& shift) {
-            if (slot) work_[k].active = 1;
-            const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
-            const bool across = (shift[0] | shift[1] | shift[2]) != 0;
-            add_active({bb.rx[l], bb.ry[l], bb.rz[l]}, f, {bb.t1x[l], bb.t1y[l], bb.t1z[l]}, {bb.t2x[l], bb.t2y[l], bb.t2z[l]},
-                       {bb.e_normal[l], bb.e_sliding[l], bb.e_rolling[l], bb.e_twisting[l]}, bb.damping_power[l] * dt_drift,
-                       across ? boundary_power_of(f, shift) : 0.0);
-          };
-          // The image shift the batch found for lane l (small integers, exact as doubles).
-          auto batch_shift = [&](int l) {
-            return std::array<int, 3>{static_cast<int>(batch.sx[l]), static_cast<int>(batch.sy[l]), static_cast<int>(batch.sz[l])};
-          };
-          // Lanes of pairs apart are marked 1, and go through evaluate_pair (which forms contacts).
-          const int lane = static_cast<int>(k - k_chunk);
-          if (use_batch && batch.needs_scalar[lane] == 0.0) {
-            take_lane(batch, lane, batch_shift(lane));
-            continue;
-          }
-          if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
-            const int m = slip_lane_of[lane];
-            sums.lost.rolling += slips.loss_rolling[m];
-            contacts_.set_state(k, slips.state(m));
-            take_lane(slips, m, batch_shift(lane));
-            continue;
-          }
-          PairOutcome o;
-          const bool active = evaluate_pair(k, dt_drift, initial, o);
-          sums.lost.normal += o.lost.normal;
-          sums.lost.sliding += o.lost.sliding;
-          sums.lost.rolling += o.lost.rolling;
-          sums.lost.twisting += o.lost.twisting;
-          if (slot) work_[k].active = active;
-          if (!active) continue;
-          add_active(o.r12, o.forces.force_on_1, o.forces.torque_on_1, o.forces.torque_on_2, o.forces.energy, o.lost.damping,
-                     o.boundary_power);
-        }
-      }
-      block_sums_[b] = sums;
-      // The block's own monomers now have all their pairs (the list pairs i < j, so every
-      // pair of a monomer lies in its block or an earlier one of this thread, unless it is
-      // shared): their closing half kick, while their data are still in the cache.
-      if (kick_dt != 0.0)
-        for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
-          if (any_shared && shared_[i]) continue;
-          p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
-          p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
-        }
+  return PassPlan{threads, balance, timed, time_threads, any_shared, use_batch, initial, forces_zeroed, dt_drift, kick_dt};
+}
+
+void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
+  const auto& pairs = neighbors_.pairs();
+  const int threads = plan.threads;
+  const bool balance = plan.balance, time_threads = plan.time_threads, forces_zeroed = plan.forces_zeroed;
+  const bool any_shared = plan.any_shared, use_batch = plan.use_batch, initial = plan.initial;
+  const double dt_drift = plan.dt_drift, kick_dt = plan.kick_dt;
+  const double t_start = balance || time_threads ? omp_get_wtime() : 0.0;
+  const std::size_t b_first = owned_blocks_[static_cast<std::size_t>(t)];
+  const std::size_t b_last = owned_blocks_[static_cast<std::size_t>(t) + 1];
+  const std::size_t i_first = std::min(b_first * kParticleBlock, p_.size());
+  const std::size_t i_last = std::min(b_last * kParticleBlock, p_.size());
+  if (!forces_zeroed)
+    for (std::size_t i = i_first; i < i_last; ++i) {
+      p_.force[i] = Vec3{};
+      p_.torque[i] = Vec3{};
     }
-    const double seconds = balance || time_threads ? omp_get_wtime() - t_start : 0.0;
-    if (time_threads) pass_busy_s_[static_cast<std::size_t>(t)] = seconds;
-    if (balance) {
-      const std::size_t pairs_done = block_begin_[b_last] - block_begin_[b_first];
-      pass_pairs_[static_cast<std::size_t>(t)] = pairs_done;
-      pass_speed_[static_cast<std::size_t>(passes_since_balance_ * threads + t)] =
-          seconds > 0.0 ? static_cast<double>(pairs_done) / seconds : 0.0;
+  physics::BondedBatch& batch = batches_[2 * static_cast<std::size_t>(t)];
+  physics::BondedBatch& slips = batches_[2 * static_cast<std::size_t>(t) + 1];
+  if (use_batch)  // one species: every lane has the same radii
+    for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
+      batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
+  int slip_lane_of[physics::BondedBatch::kCapacity];
+  // The second monomer of a pair lies anywhere ahead along the Morton curve, and its data
+  // (read by the gather, then written by the scatter) are mostly out of L2 by then for
+  // N >~ 10^4: each pair fetches them into L2 for the pair one chunk ahead, so that the
+  // fetches are spread over the loop. (Written out in the loop, not in a lambda: GCC finds
+  // such a lambda free of side effects and drops the call.)
+  const std::size_t k_thread_end = block_begin_[b_last];
+  const bool prefetch = p_.size() >= settings_.prefetch_second_monomers_from;
+  for (std::size_t b = b_first; b < b_last; ++b) {
+    BlockSums sums{};
+    const std::size_t k_end = block_begin_[b + 1];
+    // In chunks of a batch's capacity: the bonded pairs of a chunk are stepped together
+    // (step_batch), then every pair of the chunk is summed in pair order as before.
+    for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
+      const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
+      if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
+      for (std::size_t k = k_chunk; k < k_chunk_end; ++k) {
+        if (prefetch && k + kPrefetchAhead < k_thread_end) {
+          const std::uint32_t j_ahead = pairs[k + kPrefetchAhead].j;
+          for (const Vec3* a : {&p_.x[j_ahead], &p_.v[j_ahead], &p_.omega[j_ahead]}) __builtin_prefetch(a, 0, 2);
+          for (const Vec3* a : {&p_.force[j_ahead], &p_.torque[j_ahead]}) __builtin_prefetch(a, 1, 2);
+        }
+        const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+        const bool shared_i = any_shared && shared_[i], shared_j = any_shared && shared_[j];
+        const bool slot = shared_i || shared_j;
+        // What a pair that holds a contact after this step adds, in this order.
+        auto add_active = [&](const Vec3& r, const Vec3& f, const Vec3& t1, const Vec3& t2,
+                              const physics::ContactEnergy& e, double damping_loss, double boundary_power) {
+          sums.lost.damping += damping_loss;
+          sums.boundary_power += boundary_power;
+          sums.energy.normal += e.normal;
+          sums.energy.sliding += e.sliding;
+          sums.energy.rolling += e.rolling;
+          sums.energy.twisting += e.twisting;
+          sums.virial[0] += r.x * f.x;
+          sums.virial[1] += r.y * f.y;
+          sums.virial[2] += r.z * f.z;
+          sums.virial[3] += r.x * f.y;
+          sums.virial[4] += r.x * f.z;
+          sums.virial[5] += r.y * f.z;
+          if (!shared_i) {
+            p_.force[i] += f;
+            p_.torque[i] += t1;
+          }
+          if (!shared_j) {
+            p_.force[j] -= f;
+            p_.torque[j] += t2;
+          }
+          if (slot) {
+            PairWork& w = work_[k];
+            w.force_on_1 = f;
+            w.torque_on_1 = t1;
+            w.torque_on_2 = t2;
+          }
+        };
+        // A contact stepped by a batch: no losses but the rolling slip's (the one-contact path
+        // adds zeros for the others, which leaves sums of non-negative terms bit for bit as
+        // they are). Its state is in the table already.
+        auto take_lane = [&](const physics::BondedBatch& bb, int l, const std::array<int, 3>& shift) {
+          if (slot) work_[k].active = 1;
+          const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
+          const bool across = (shift[0] | shift[1] | shift[2]) != 0;
+          add_active({bb.rx[l], bb.ry[l], bb.rz[l]}, f, {bb.t1x[l], bb.t1y[l], bb.t1z[l]}, {bb.t2x[l], bb.t2y[l], bb.t2z[l]},
+                     {bb.e_normal[l], bb.e_sliding[l], bb.e_rolling[l], bb.e_twisting[l]}, bb.damping_power[l] * dt_drift,
+                     across ? boundary_power_of(f, shift) : 0.0);
+        };
+        // The image shift the batch found for lane l (small integers, exact as doubles).
+        auto batch_shift = [&](int l) {
+          return std::array<int, 3>{static_cast<int>(batch.sx[l]), static_cast<int>(batch.sy[l]), static_cast<int>(batch.sz[l])};
+        };
+        // Lanes of pairs apart are marked 1, and go through evaluate_pair (which forms contacts).
+        const int lane = static_cast<int>(k - k_chunk);
+        if (use_batch && batch.needs_scalar[lane] == 0.0) {
+          take_lane(batch, lane, batch_shift(lane));
+          continue;
+        }
+        if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
+          const int m = slip_lane_of[lane];
+          sums.lost.rolling += slips.loss_rolling[m];
+          contacts_.set_state(k, slips.state(m));
+          take_lane(slips, m, batch_shift(lane));
+          continue;
+        }
+        PairOutcome o;
+        const bool active = evaluate_pair(k, dt_drift, initial, o);
+        sums.lost.normal += o.lost.normal;
+        sums.lost.sliding += o.lost.sliding;
+        sums.lost.rolling += o.lost.rolling;
+        sums.lost.twisting += o.lost.twisting;
+        if (slot) work_[k].active = active;
+        if (!active) continue;
+        add_active(o.r12, o.forces.force_on_1, o.forces.torque_on_1, o.forces.torque_on_2, o.forces.energy, o.lost.damping,
+                   o.boundary_power);
+      }
+    }
+    block_sums_[b] = sums;
+    // The block's own monomers now have all their pairs (the list pairs i < j, so every
+    // pair of a monomer lies in its block or an earlier one of this thread, unless it is
+    // shared): their closing half kick, while their data are still in the cache.
+    if (kick_dt != 0.0)
+      for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
+        if (any_shared && shared_[i]) continue;
+        p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
+        p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
+      }
+  }
+  const double seconds = balance || time_threads ? omp_get_wtime() - t_start : 0.0;
+  if (time_threads) pass_busy_s_[static_cast<std::size_t>(t)] = seconds;
+  if (balance) {
+    const std::size_t pairs_done = block_begin_[b_last] - block_begin_[b_first];
+    pass_pairs_[static_cast<std::size_t>(t)] = pairs_done;
+    pass_speed_[static_cast<std::size_t>(passes_since_balance_ * threads + t)] =
+        seconds > 0.0 ? static_cast<double>(pairs_done) / seconds : 0.0;
+  }
+}
+
+// Phase 2 (only where particles are shared): each shared particle sums the slots of its
+// pairs in pair order, which is again the one-thread order, then gets its half kick.
+// Member `member` of a team of `team` threads takes its share of the shared particles.
+void Simulation::gather_shared(const PassPlan& plan, int member, int team) {
+  const double kick_dt = plan.kick_dt;
+  const std::size_t n_shared = shared_particles_.size();
+  const std::size_t s_first = n_shared * static_cast<std::size_t>(member) / static_cast<std::size_t>(team);
+  const std::size_t s_last = n_shared * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(team);
+  for (std::size_t s = s_first; s < s_last; ++s) {
+    const std::size_t i = shared_particles_[s];
+    Vec3 f, t;
+    for (std::uint32_t e = shared_pairs_start_[s]; e < shared_pairs_start_[s + 1]; ++e) {
+      const PairWork& w = work_[shared_pairs_[e].pair];
+      if (!w.active) continue;
+      if (shared_pairs_[e].first) {
+        f += w.force_on_1;
+        t += w.torque_on_1;
+      } else {
+        f -= w.force_on_1;
+        t += w.torque_on_2;
+      }
+    }
+    p_.force[i] = f;
+    p_.torque[i] = t;
+    if (kick_dt != 0.0) {
+      p_.v[i] += f * (kick_dt * inv_mass_[i]);
+      p_.omega[i] += t * (kick_dt * inv_inertia_[i]);
     }
   }
-  if (balance) ++passes_since_balance_;
+}
 
-  // Phase 2 (only where particles are shared): each shared particle sums the slots of its
-  // pairs in pair order, which is again the one-thread order, then gets its half kick.
-  const double t_gather = timed && any_shared ? omp_get_wtime() : 0.0;
-  if (any_shared) {
-    const std::int64_t n_shared = static_cast<std::int64_t>(shared_particles_.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::int64_t s = 0; s < n_shared; ++s) {
-      const std::size_t i = shared_particles_[static_cast<std::size_t>(s)];
-      Vec3 f, t;
-      for (std::uint32_t e = shared_pairs_start_[static_cast<std::size_t>(s)]; e < shared_pairs_start_[static_cast<std::size_t>(s) + 1]; ++e) {
-        const PairWork& w = work_[shared_pairs_[e].pair];
-        if (!w.active) continue;
-        if (shared_pairs_[e].first) {
-          f += w.force_on_1;
-          t += w.torque_on_1;
-        } else {
-          f -= w.force_on_1;
-          t += w.torque_on_2;
-        }
-      }
-      p_.force[i] = f;
-      p_.torque[i] = t;
-      if (kick_dt != 0.0) {
-        p_.v[i] += f * (kick_dt * inv_mass_[i]);
-        p_.omega[i] += t * (kick_dt * inv_inertia_[i]);
-      }
-    }
-  }
-
+// The pass's timings (from timed_from, the pass's start; t_gather, phase 2's start; t_end) and
+// phase 3.
+void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gather, double t_end) {
+  const bool timed = plan.timed, time_threads = plan.time_threads, any_shared = plan.any_shared;
+  if (plan.balance) ++passes_since_balance_;
   if (timed) {
-    const double t_end = omp_get_wtime();
     if (!time_threads) pass_busy_s_[0] = t_end - timed_from;  // one thread: busy for the whole pass
     double slowest = 0.0;
     for (std::size_t t = 0; t < pass_busy_s_.size(); ++t) {
@@ -491,6 +502,19 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
     elastic_.twisting += b.energy.twisting;
     for (int c = 0; c < 6; ++c) virial_[c] += b.virial[c];
   }
+}
+
+// The pass in its own parallel regions (a step with one region for all its parts: step()).
+void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, double timed_from) {
+  const PassPlan plan = plan_pass(dt_drift, initial, kick_dt, forces_zeroed, timed_from >= 0.0);
+#pragma omp parallel num_threads(plan.threads)
+  for (int t = omp_get_thread_num(); t < plan.threads; t += omp_get_num_threads()) pass_blocks_of(plan, t);
+  const double t_gather = plan.timed && plan.any_shared ? omp_get_wtime() : 0.0;
+  if (plan.any_shared) {
+#pragma omp parallel num_threads(plan.threads)
+    gather_shared(plan, omp_get_thread_num(), omp_get_num_threads());
+  }
+  end_pass(plan, timed_from, t_gather, plan.timed ? omp_get_wtime() : 0.0);
 }
 
 }  // namespace dustagg

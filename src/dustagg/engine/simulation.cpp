@@ -261,6 +261,18 @@ void Simulation::step() {
   // measure from the origin, into an array of its own (x_ref must not alias the positions).
   if (!list_sized) no_list_ref_.assign(p_.size(), Vec3{});
   const Vec3* x_ref = list_sized ? x_build.data() : no_list_ref_.data();
+  // On several threads with a list to test, the contact pass follows the drift in the same
+  // region unless the list must be rebuilt (settings: one_region_per_step). Its set-up comes
+  // first, serially: the threads' split it may move is the drift's split too.
+  const bool one_region = settings_.one_region_per_step && threads > 1 && list_sized;
+  PassPlan plan;
+  if (one_region) {
+    plan = plan_pass(dt_, false, half, true, true);
+    drift_parts_.assign(static_cast<std::size_t>(threads), DriftPart{});
+  }
+  bool passed = false;  // the pass ran in the region
+  double t_pass = 0.0, t_gather = 0.0;
+  const double power_before = boundary_power_;
 #pragma omp parallel num_threads(threads) reduction(| : bad, crossed) reduction(max : max_disp2)
   {
     const std::int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -288,6 +300,31 @@ void Simulation::step() {
       }
       if (list_sized) max_disp2 = std::max(max_disp2, norm2(box_.minimum_image(p_.x[i] - x_build[i]).dr));
     }
+    if (one_region) {
+      // Every thread needs the whole step's checks before the pass: each leaves its own,
+      // and after the barrier each reads them all, so that all decide alike.
+      const int me = static_cast<int>(t), team = static_cast<int>(nt);
+      drift_parts_[static_cast<std::size_t>(me)] = {bad, max_disp2};
+#pragma omp barrier
+      int any_bad = 0;
+      double largest = 0.0;
+      for (int u = 0; u < team; ++u) {
+        any_bad |= drift_parts_[static_cast<std::size_t>(u)].bad;
+        largest = std::max(largest, drift_parts_[static_cast<std::size_t>(u)].max_disp2);
+      }
+      const bool pass_now = !any_bad && !neighbors_.exceeds_skin(largest, box_);
+      if (pass_now) {
+        if (me == 0) t_pass = omp_get_wtime();
+        for (int v = me; v < threads; v += team) pass_blocks_of(plan, v);
+        if (plan.any_shared) {
+#pragma omp barrier
+          // (Phase 2 reads the slots that every thread wrote.)
+          if (me == 0) t_gather = omp_get_wtime();
+          gather_shared(plan, me, team);
+        }
+      }
+      if (me == 0) passed = pass_now;
+    }
   }
   if (bad) report_fault();
   double remap_work = 0.0;
@@ -296,16 +333,19 @@ void Simulation::step() {
       remap_work += e;
       e = 0.0;
     }
-  const double t_drifted = omp_get_wtime();
+  const double t_drifted = passed ? t_pass : omp_get_wtime();
   timings_.drift_s += t_drifted - t_start;
-  double t_forces = t_drifted;
-  if (!list_sized || neighbors_.exceeds_skin(max_disp2, box_)) {
-    rebuild_neighbors();
-    t_forces = omp_get_wtime();
-    timings_.neighbor_s += t_forces - t_drifted;
+  if (passed) {
+    end_pass(plan, t_pass, t_gather, omp_get_wtime());
+  } else {
+    double t_forces = t_drifted;
+    if (!list_sized || neighbors_.exceeds_skin(max_disp2, box_)) {
+      rebuild_neighbors();
+      t_forces = omp_get_wtime();
+      timings_.neighbor_s += t_forces - t_drifted;
+    }
+    compute_forces(dt_, false, half, true, t_forces);  // includes the second half kick (and times its phases)
   }
-  const double power_before = boundary_power_;
-  compute_forces(dt_, false, half, true, t_forces);  // includes the second half kick (and times its phases)
   ++timings_.steps;
   boundary_work_ += 0.5 * (power_before + boundary_power_) * dt_ + remap_work;
   ++step_;

@@ -65,6 +65,12 @@ struct SimulationSettings {
   // it. Never changes a result (any split gives the same bits); the split it picks depends
   // on the clock, so it is not reproducible, and need not be.
   bool balance_threads = true;
+  // On several threads, a step runs its drift, the contact pass and the gather of the shared
+  // monomers in one parallel region, its parts meeting at barriers, instead of in three
+  // regions: on these VMs starting and ending a region costs 3.2 us, a barrier 1.45 us
+  // (bench/sync_costs.cpp). A step that rebuilds the neighbour list leaves the region after
+  // the drift. Never changes a result.
+  bool one_region_per_step = true;
   // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
   // from registers rather than from per-monomer arrays (the same bits). Off: always the arrays.
   // For tests.
@@ -99,10 +105,12 @@ class Simulation {
   // thread balancer), so that they can be timed against each other on one state
   // (bench/interleaved_ab.cpp).
   void set_result_neutral_options(bool batch_contact_pass, std::size_t prefetch_second_monomers_from,
-                                  bool balance_threads = SimulationSettings{}.balance_threads) {
+                                  bool balance_threads = SimulationSettings{}.balance_threads,
+                                  bool one_region_per_step = SimulationSettings{}.one_region_per_step) {
     settings_.batch_contact_pass = batch_contact_pass;
     settings_.prefetch_second_monomers_from = prefetch_second_monomers_from;
     settings_.balance_threads = balance_threads;
+    settings_.one_region_per_step = one_region_per_step;
   }
 
   // Sets dL/dt per axis [m/s]; each face then moves at half of it.
@@ -172,6 +180,19 @@ class Simulation {
   // forces_zeroed: every force and torque is zero already (the drift zeroes them).
   // timed_from >= 0: a step's pass, which started at that omp_get_wtime(): timed into timings_.
   void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0, bool forces_zeroed = false, double timed_from = -1.0);
+  // compute_forces in its parts, so that a step can run them inside one parallel region with
+  // its drift: the serial set-up (the balancer, the ownership, the scratch), phase 1 for the
+  // blocks of thread t, phase 2 for one member of the team, and the timings with phase 3.
+  struct PassPlan {
+    int threads = 1;
+    bool balance = false, timed = false, time_threads = false, any_shared = false, use_batch = false;
+    bool initial = false, forces_zeroed = false;
+    double dt_drift = 0.0, kick_dt = 0.0;
+  };
+  PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
+  void pass_blocks_of(const PassPlan& plan, int t);
+  void gather_shared(const PassPlan& plan, int member, int team);
+  void end_pass(const PassPlan& plan, double timed_from, double t_gather, double t_end);
 
   Particles p_;
   PeriodicBox box_;
@@ -200,6 +221,11 @@ class Simulation {
   std::vector<double> remap_kinetic_;  // per particle, this step's kinetic jump at a crossing
   std::vector<double> drift_disp2_;  // per particle, this step: |x - x_build|^2 [m^2], or -1 if it needs the remap or an image shift
   std::vector<Vec3> no_list_ref_;         // zeros: the drift's reference when the list is not sized
+  struct alignas(64) DriftPart {  // one thread's part of the drift's checks (a cache line each)
+    int bad = 0;
+    double max_disp2 = 0.0;
+  };
+  std::vector<DriftPart> drift_parts_;  // one per thread, for the step's one region
 
   // The contact pass runs in phases so that results do not depend on the thread count:
   // (1) each thread takes a contiguous range of blocks of pairs: a pair adds its forces
