@@ -102,7 +102,7 @@ class Simulation {
   }
 
   // Switches the options that never change a result (the SIMD batch, the prefetch, the
-  // thread balancer), so that they can be timed against each other on one state
+  // thread balancer, one region a step), so that they can be timed against each other on one state
   // (bench/interleaved_ab.cpp).
   void set_result_neutral_options(bool batch_contact_pass, std::size_t prefetch_second_monomers_from,
                                   bool balance_threads = SimulationSettings{}.balance_threads,
