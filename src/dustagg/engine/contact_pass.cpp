@@ -262,6 +262,9 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
   if (m > 0) physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
 }
 
+// The pass's serial set-up: the balancer's step, the ownership where the pairs or the split
+// changed, the scratch. Runs before the threads start (in a step's one region, before the
+// drift, whose split it may move too).
 Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed) {
   const int threads = thread_count();
   // The balancer moves the split between passes, never within one (phase 2 reads the slots
@@ -300,6 +303,7 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
   return PassPlan{threads, balance, timed, time_threads, any_shared, use_batch, initial, forces_zeroed, dt_drift, kick_dt};
 }
 
+// Phase 1 for the blocks that thread t owns (whichever team member runs it).
 void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   const auto& pairs = neighbors_.pairs();
   const int threads = plan.threads;
