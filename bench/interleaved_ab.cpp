@@ -10,7 +10,7 @@
 //
 // VARIANT (A against B): "none" (the same settings twice: the method's own bias), "threads"
 // (1 thread against 2), "scaling" (below), "balance" (2 threads, the even split against the
-// balancer's), "region" (2 threads, three parallel regions a step against one), "batch"
+// balancer's), "region" (2 threads, two parallel regions a step against one), "batch"
 // (batch_contact_pass off against on), "prefetch" (the second monomers' prefetch never
 // against always; the other variants use the default). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints

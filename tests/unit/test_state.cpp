@@ -102,7 +102,7 @@ TEST(State, ResultsDoNotDependOnTheThreadCount) {
 // How the threads split the pairs never changes a result: splits imposed in turn every few
 // steps, from even to all on one thread, give the one-thread run's bits; and the balancer,
 // whose split follows the clock, does too, with the step's parts in one parallel region (the
-// default) and in three.
+// default) and in two.
 TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
   const int before = omp_get_max_threads();
   auto make = [](bool balance) { return fixtures::stretched_cluster(1100, 23, balance); };
@@ -122,7 +122,7 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
     }
     Simulation balanced = make(true);
     balanced.run(400);
-    // The step's parts in three parallel regions, not one (settings: one_region_per_step).
+    // The step's parts in two parallel regions, not one (settings: one_region_per_step).
     Simulation separate = make(true);
     separate.set_result_neutral_options(SimulationSettings{}.batch_contact_pass, SimulationSettings{}.prefetch_second_monomers_from,
                                         true, false);

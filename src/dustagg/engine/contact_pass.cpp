@@ -508,16 +508,24 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   }
 }
 
-// The pass in its own parallel regions (a step with one region for all its parts: step()).
+// Phases 1 and 2 for member `member` of a team of `team` threads, inside a parallel region:
+// phase 1 for the blocks of the threads this member stands for, then, after a barrier (phase
+// 2 reads the slots every thread wrote), its share of the shared particles. Member 0 reads the
+// clock as phase 2 starts, into t_gather.
+void Simulation::pass_in_team(const PassPlan& plan, int member, int team, double& t_gather) {
+  for (int t = member; t < plan.threads; t += team) pass_blocks_of(plan, t);
+  if (!plan.any_shared) return;
+#pragma omp barrier
+  if (member == 0 && plan.timed) t_gather = omp_get_wtime();
+  gather_shared(plan, member, team);
+}
+
+// The pass in a parallel region of its own (a step runs it in the drift's region: step()).
 void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, double timed_from) {
   const PassPlan plan = plan_pass(dt_drift, initial, kick_dt, forces_zeroed, timed_from >= 0.0);
+  double t_gather = 0.0;
 #pragma omp parallel num_threads(plan.threads)
-  for (int t = omp_get_thread_num(); t < plan.threads; t += omp_get_num_threads()) pass_blocks_of(plan, t);
-  const double t_gather = plan.timed && plan.any_shared ? omp_get_wtime() : 0.0;
-  if (plan.any_shared) {
-#pragma omp parallel num_threads(plan.threads)
-    gather_shared(plan, omp_get_thread_num(), omp_get_num_threads());
-  }
+  pass_in_team(plan, omp_get_thread_num(), omp_get_num_threads(), t_gather);
   end_pass(plan, timed_from, t_gather, plan.timed ? omp_get_wtime() : 0.0);
 }
 

@@ -315,13 +315,7 @@ void Simulation::step() {
       const bool pass_now = !any_bad && !neighbors_.exceeds_skin(largest, box_);
       if (pass_now) {
         if (me == 0) t_pass = omp_get_wtime();
-        for (int v = me; v < threads; v += team) pass_blocks_of(plan, v);
-        if (plan.any_shared) {
-#pragma omp barrier
-          // (Phase 2 reads the slots that every thread wrote.)
-          if (me == 0) t_gather = omp_get_wtime();
-          gather_shared(plan, me, team);
-        }
+        pass_in_team(plan, me, team, t_gather);
       }
       if (me == 0) passed = pass_now;
     }

@@ -66,10 +66,10 @@ struct SimulationSettings {
   // on the clock, so it is not reproducible, and need not be.
   bool balance_threads = true;
   // On several threads, a step runs its drift, the contact pass and the gather of the shared
-  // monomers in one parallel region, its parts meeting at barriers, instead of in three
-  // regions: on these VMs starting and ending a region costs 3.2 us, a barrier 1.45 us
-  // (bench/sync_costs.cpp). A step that rebuilds the neighbour list leaves the region after
-  // the drift. Never changes a result.
+  // monomers in one parallel region, its parts meeting at barriers, instead of in two (the
+  // drift; the pass, its phases meeting at a barrier): on these VMs starting and ending a
+  // region costs 3.2 us, a barrier 1.45 us (bench/sync_costs.cpp). A step that rebuilds the
+  // neighbour list leaves the region after the drift. Never changes a result.
   bool one_region_per_step = true;
   // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
   // from registers rather than from per-monomer arrays (the same bits). Off: always the arrays.
@@ -182,7 +182,8 @@ class Simulation {
   void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0, bool forces_zeroed = false, double timed_from = -1.0);
   // compute_forces in its parts, so that a step can run them inside one parallel region with
   // its drift: the serial set-up (the balancer, the ownership, the scratch), phase 1 for the
-  // blocks of thread t, phase 2 for one member of the team, and the timings with phase 3.
+  // blocks of thread t, phase 2 for one member of the team, both for one member of a team
+  // inside a region, and the timings with phase 3.
   struct PassPlan {
     int threads = 1;
     bool balance = false, timed = false, time_threads = false, any_shared = false, use_batch = false;
@@ -192,6 +193,7 @@ class Simulation {
   PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
   void pass_blocks_of(const PassPlan& plan, int t);
   void gather_shared(const PassPlan& plan, int member, int team);
+  void pass_in_team(const PassPlan& plan, int member, int team, double& t_gather);  // phases 1 and 2 in a region
   void end_pass(const PassPlan& plan, double timed_from, double t_gather, double t_end);
 
   Particles p_;
