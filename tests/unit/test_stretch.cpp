@@ -2,7 +2,10 @@
 // against a hand calculation, window averaging and the maximum on synthetic series.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <random>
 
 #include <omp.h>
 
@@ -163,5 +166,60 @@ TEST(Stretch, StressKineticPartIsTheSumOfMassTimesVelocities) {
         EXPECT_GT(scale[c], 1e6L * tolerance) << k.n << " " << c;  // the check can see a lost term
       }
     }
+  }
+}
+
+// The kinetic part's order, to the last bit: per block of 256 monomers, eight lanes (lane l
+// takes the monomers first + l mod 8, the block's last N mod 8 go to lane 0), the products
+// (m v_a) v_b, the lanes added pairwise ((0+1)+(2+3))+((4+5)+(6+7)), the blocks in order. The
+// engine loads the lanes in groups of four; this plain loop is the order it must keep. A gas
+// of 1003 monomers of two sizes (so two masses) on a lattice, no contacts: the stress is
+// -kinetic / V exactly, on one thread and on two.
+TEST(Stretch, StressKineticPartAddsInTheDocumentedLaneOrder) {
+  const physics::MaterialInputs ice = physics::ice_preset();
+  const std::size_t n = 1003, side = 11;
+  const double r = ice.radius_m, spacing = 3.0 * 1.3 * r;
+  std::mt19937_64 rng(7);
+  // A few monomers 1e8 times faster than the rest: a slow one's term added after a fast one's
+  // is rounded to the fast one's ulp, before it is not, so a sum in another order comes out
+  // different.
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Particles gas;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 at = Vec3{static_cast<double>(i % side), static_cast<double>(i / side % side), static_cast<double>(i / (side * side))} * spacing;
+    const double scale = i % 37 == 5 ? 1e8 : 1.0;
+    gas.add(at, Vec3{unit(rng), unit(rng), unit(rng)} * scale, {}, i % 3 == 0 ? 1.3 * r : r, ice.density_kg_m3);
+  }
+  const double L = static_cast<double>(side) * spacing;
+  SimulationSettings st;
+  st.material = ice;
+  st.min_particles_per_thread = 1;
+  std::array<double, 6> kinetic{};
+  for (std::size_t first = 0; first < n; first += 256) {
+    const std::size_t last = std::min(first + 256, n);
+    double lane[6][8] = {};
+    for (std::size_t i = first; i < last; ++i) {
+      const std::size_t k = i - first, l = k < (last - first) / 8 * 8 ? k % 8 : 0;  // full groups of 8, then lane 0
+      const Vec3& v = gas.v[i];
+      const double m = gas.mass[i];
+      const double terms[6] = {(m * v.x) * v.x, (m * v.y) * v.y, (m * v.z) * v.z, (m * v.x) * v.y, (m * v.x) * v.z, (m * v.y) * v.z};
+      for (int c = 0; c < 6; ++c) lane[c][l] += terms[c];
+    }
+    for (int c = 0; c < 6; ++c) {
+      const double* a = lane[c];
+      const double block = ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+      kinetic[static_cast<std::size_t>(c)] = first == 0 ? block : kinetic[static_cast<std::size_t>(c)] + block;
+    }
+  }
+  const int threads_before = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const Simulation sim(gas, PeriodicBox({L, L, L}), st);
+    omp_set_num_threads(threads_before);
+    ASSERT_EQ(sim.contact_count(), 0u);
+    ASSERT_EQ(sim.pair_virial()[0], 0.0);
+    for (int c = 0; c < 6; ++c)
+      EXPECT_TRUE(fixtures::same_bits(sim.stress()[c], -(kinetic[static_cast<std::size_t>(c)] + sim.pair_virial()[c]) / sim.box().volume()))
+          << threads << " threads, component " << c;
   }
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <omp.h>
@@ -360,45 +361,51 @@ double Simulation::rotational_kinetic_energy() const {
 
 namespace {
 
-// sum_i m_i v_i v_i (xx, yy, zz, xy, xz, yz) over the monomers [first, last) in kLanes
-// interleaved partial sums (lane l takes the monomers i = first + l mod kLanes in order, the
-// last (last - first) mod kLanes go to lane 0), added pairwise at the end, in one SIMD
-// register per component. A single running sum would make each addition wait for the one
-// before.
+// sum_i m_i v_i v_i (xx, yy, zz, xy, xz, yz) over the monomers [first, last) in eight
+// interleaved partial sums (lane l takes the monomers i = first + l mod 8 in order, the last
+// (last - first) mod 8 go to lane 0), added pairwise at the end. A single running sum would
+// make each addition wait for the one before.
+// The eight lanes are two registers of four: lanes 0-3 and 4-7 never meet before the end, so
+// each group of four monomers is loaded as the 12 doubles it is (three loads) and turned into
+// x, y and z lanes by selections. The same additions in the same order as eight-wide lanes
+// filled one element at a time, which needed 12 registers for the sums alone and spilled them
+// on AVX2: 88 us against 20 us at N = 16384, 4.5% of a compression step
+// (docs/performance.md, "What changed in session 22").
 Sym3 kinetic_tensor_of(const Particles& p, std::size_t first, std::size_t last) {
-  constexpr std::size_t kLanes = 8;
-  using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
-  Lanes xx{}, yy{}, zz{}, xy{}, xz{}, yz{};
+  using Lanes4 = double __attribute__((vector_size(4 * sizeof(double))));
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "a group of four velocities is 12 consecutive doubles");
+  Lanes4 xx[2]{}, yy[2]{}, zz[2]{}, xy[2]{}, xz[2]{}, yz[2]{};  // [0]: lanes 0-3, [1]: lanes 4-7
   const Vec3* __restrict v = p.v.data();
   const double* __restrict mass = p.mass.data();
   std::size_t i = first;
-  for (; i + kLanes <= last; i += kLanes) {
-    Lanes vx, vy, vz, m;
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      vx[l] = v[i + l].x;
-      vy[l] = v[i + l].y;
-      vz[l] = v[i + l].z;
-      m[l] = mass[i + l];
+  for (; i + 8 <= last; i += 8)
+    for (int h = 0; h < 2; ++h) {
+      const std::size_t q = i + 4 * static_cast<std::size_t>(h);
+      Lanes4 a, b, c, m;  // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3
+      std::memcpy(&a, reinterpret_cast<const char*>(v + q), sizeof a);
+      std::memcpy(&b, reinterpret_cast<const char*>(v + q) + sizeof a, sizeof b);
+      std::memcpy(&c, reinterpret_cast<const char*>(v + q) + 2 * sizeof a, sizeof c);
+      std::memcpy(&m, mass + q, sizeof m);
+      const Lanes4 vx = {a[0], a[3], b[2], c[1]}, vy = {a[1], b[0], b[3], c[2]}, vz = {a[2], b[1], c[0], c[3]};
+      const Lanes4 mvx = m * vx, mvy = m * vy, mvz = m * vz;
+      xx[h] += mvx * vx;
+      yy[h] += mvy * vy;
+      zz[h] += mvz * vz;
+      xy[h] += mvx * vy;
+      xz[h] += mvx * vz;
+      yz[h] += mvy * vz;
     }
-    const Lanes mvx = m * vx, mvy = m * vy, mvz = m * vz;
-    xx += mvx * vx;
-    yy += mvy * vy;
-    zz += mvz * vz;
-    xy += mvx * vy;
-    xz += mvx * vz;
-    yz += mvy * vz;
-  }
   for (; i < last; ++i) {
     const Vec3 u = v[i];
     const double m = mass[i];
-    xx[0] += (m * u.x) * u.x;
-    yy[0] += (m * u.y) * u.y;
-    zz[0] += (m * u.z) * u.z;
-    xy[0] += (m * u.x) * u.y;
-    xz[0] += (m * u.x) * u.z;
-    yz[0] += (m * u.y) * u.z;
+    xx[0][0] += (m * u.x) * u.x;
+    yy[0][0] += (m * u.y) * u.y;
+    zz[0][0] += (m * u.z) * u.z;
+    xy[0][0] += (m * u.x) * u.y;
+    xz[0][0] += (m * u.x) * u.z;
+    yz[0][0] += (m * u.y) * u.z;
   }
-  auto total = [](const Lanes& a) { return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])); };
+  auto total = [](const Lanes4* a) { return ((a[0][0] + a[0][1]) + (a[0][2] + a[0][3])) + ((a[1][0] + a[1][1]) + (a[1][2] + a[1][3])); };
   return {total(xx), total(yy), total(zz), total(xy), total(xz), total(yz)};
 }
 
