@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -106,6 +107,11 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
   // order by a counting sort on i: the same list on any number of threads. In the sorted
   // order the members of a cell come one after the other: they share the ranges they
   // search, and the ranges stay in the cache from one cell to the next.
+  // An interior cell searches the rows of larger index at fixed offsets from its own: (y + 1, z), then (y - 1, z + 1),
+  // (y, z + 1), (y + 1, z + 1). (Next to a face the larger index can lie on the other side
+  // of the wrap: those cells take the general path.)
+  const std::uint32_t row_x = static_cast<std::uint32_t>(nc[0]), layer = row_x * static_cast<std::uint32_t>(nc[1]);
+  const std::array<std::uint32_t, 4> upper_rows = {row_x, layer - row_x, layer, layer + row_x};
   threads = std::max(1, threads);
   thread_pairs_.resize(static_cast<std::size_t>(threads));
   for (auto& part : thread_pairs_) part.clear();  // the team may come smaller than asked
@@ -124,38 +130,58 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
       const std::size_t m_end = std::min(m_begin + kChunk, n);
       std::array<std::array<std::uint32_t, 2>, 18> ranges;  // the cell's ranges of sorted places
       int nranges = 0;
+      bool interior = false;
       std::uint32_t cell_end = 0;
       for (std::size_t m = m_begin; m < m_end; ++m) {
         const std::uint32_t i = sorted_id_[m];
         if (m == m_begin || m >= cell_end) {  // the first member of a cell (in this chunk)
           const std::uint32_t cell = cell_of_[i];
-          const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nc[0]));
-          const int cy = static_cast<int>(cell / static_cast<std::uint32_t>(nc[0]) % static_cast<std::uint32_t>(nc[1]));
-          const int cz = static_cast<int>(cell / static_cast<std::uint32_t>(nc[0]) / static_cast<std::uint32_t>(nc[1]));
           cell_end = cell_start_[cell + 1];
-          std::array<int, 3> ys, zs;
-          const int ny = axis_cells(cy, 1, ys), nz = axis_cells(cz, 2, zs);
-          const std::uint32_t own_row = cell_index(0, cy, cz);
           nranges = 0;
-          for (int a = 0; a < nz; ++a)
-            for (int b = 0; b < ny; ++b) {
-              const std::uint32_t row = cell_index(0, ys[b], zs[a]);
-              if (row < own_row) continue;
-              std::array<std::array<int, 2>, 2> xr;
-              const int nr = row_ranges(cx, row == own_row, xr);
-              for (int r = 0; r < nr; ++r) ranges[nranges++] = {cell_start_[row + xr[r][0]], cell_start_[row + xr[r][1]]};
-            }
+          // The cell's coordinates again from the position (as cell_of_ has them: cheaper than
+          // dividing the index). Interior: no neighbour lies across a face.
+          const int cx = cell_coord(sorted_x_[m].x, 0), cy = cell_coord(sorted_x_[m].y, 1), cz = cell_coord(sorted_x_[m].z, 2);
+          interior = cx >= 1 && cx + 1 < nc[0] && cy >= 1 && cy + 1 < nc[1] && cz >= 1 && cz + 1 < nc[2];
+          if (interior) {
+            // Nothing wraps: the cell after one's own, the row above (y + 1), and the three
+            // rows of the layer above (z + 1), each three cells from x - 1 to x + 1.
+            ranges[nranges++] = {cell_start_[cell + 1], cell_start_[cell + 2]};
+            for (const std::uint32_t row_offset : upper_rows)
+              ranges[nranges++] = {cell_start_[cell + row_offset - 1], cell_start_[cell + row_offset + 2]};
+          } else {
+            std::array<int, 3> ys, zs;
+            const int ny = axis_cells(cy, 1, ys), nz = axis_cells(cz, 2, zs);
+            const std::uint32_t own_row = cell_index(0, cy, cz);
+            for (int a = 0; a < nz; ++a)
+              for (int b = 0; b < ny; ++b) {
+                const std::uint32_t row = cell_index(0, ys[b], zs[a]);
+                if (row < own_row) continue;
+                std::array<std::array<int, 2>, 2> xr;
+                const int nr = row_ranges(cx, row == own_row, xr);
+                for (int r = 0; r < nr; ++r) ranges[nranges++] = {cell_start_[row + xr[r][0]], cell_start_[row + xr[r][1]]};
+              }
+          }
         }
         const Vec3 xi = sorted_x_[m];
-        auto search = [&](std::uint32_t k_first, std::uint32_t k_last) {
-          for (std::uint32_t k = k_first; k < k_last; ++k)
-            if (norm2(box.minimum_image(xi - sorted_x_[k]).dr) < range2) {
+        // Between cells that do not wrap the plain difference is the minimum image wherever
+        // the distance is below the range (each component is then under a third of the box),
+        // and further apart neither image is in range: the same pairs without the image test.
+        auto search = [&](std::uint32_t k_first, std::uint32_t k_last, auto wraps) {
+          for (std::uint32_t k = k_first; k < k_last; ++k) {
+            const Vec3 d = wraps ? box.minimum_image(xi - sorted_x_[k]).dr : xi - sorted_x_[k];
+            if (norm2(d) < range2) {
               const std::uint32_t j = sorted_id_[k];
               out.push_back({std::min(i, j), std::max(i, j)});
             }
+          }
         };
-        search(static_cast<std::uint32_t>(m) + 1, cell_end);  // the partners after it in its own cell
-        for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1]);
+        if (interior) {
+          search(static_cast<std::uint32_t>(m) + 1, cell_end, std::false_type{});  // the partners after it in its own cell
+          for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1], std::false_type{});
+        } else {
+          search(static_cast<std::uint32_t>(m) + 1, cell_end, std::true_type{});
+          for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1], std::true_type{});
+        }
       }
     }
     out.swap(thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())]);
@@ -170,9 +196,15 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
   pairs_.resize(row_start[n]);
   for (const auto& part : thread_pairs_)
     for (const NeighborPair& pr : part) pairs_[row_start[pr.i]++] = pr;
-  // row_start[i] is now where row i + 1 begins.
+  // row_start[i] is now where row i + 1 begins. A row holds a few pairs (1.3 on average in
+  // an aggregate): an insertion sort, without std::sort's set-up per call.
   for (std::size_t i = 0, begin = 0; i < n; begin = row_start[i++])
-    std::sort(pairs_.begin() + static_cast<std::ptrdiff_t>(begin), pairs_.begin() + static_cast<std::ptrdiff_t>(row_start[i]));
+    for (std::size_t k = begin + 1; k < row_start[i]; ++k) {
+      const NeighborPair pr = pairs_[k];
+      std::size_t slot = k;
+      for (; slot > begin && pr.j < pairs_[slot - 1].j; --slot) pairs_[slot] = pairs_[slot - 1];
+      pairs_[slot] = pr;
+    }
   x_at_build_ = x;
   length_at_build_ = L;
   ++builds_;
