@@ -213,13 +213,14 @@ TEST(Stretch, StressKineticPartAddsInTheDocumentedLaneOrder) {
   }
   const int threads_before = omp_get_max_threads();
   for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
+    omp_set_num_threads(threads);  // stress() takes the thread count when it is called
     const Simulation sim(gas, PeriodicBox({L, L, L}), st);
+    const Sym3 stress = sim.stress();
     omp_set_num_threads(threads_before);
     ASSERT_EQ(sim.contact_count(), 0u);
     ASSERT_EQ(sim.pair_virial()[0], 0.0);
     for (int c = 0; c < 6; ++c)
-      EXPECT_TRUE(fixtures::same_bits(sim.stress()[c], -(kinetic[static_cast<std::size_t>(c)] + sim.pair_virial()[c]) / sim.box().volume()))
+      EXPECT_TRUE(fixtures::same_bits(stress[c], -(kinetic[static_cast<std::size_t>(c)] + sim.pair_virial()[c]) / sim.box().volume()))
           << threads << " threads, component " << c;
   }
 }

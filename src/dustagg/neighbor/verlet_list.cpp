@@ -107,9 +107,9 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
   // order by a counting sort on i: the same list on any number of threads. In the sorted
   // order the members of a cell come one after the other: they share the ranges they
   // search, and the ranges stay in the cache from one cell to the next.
-  // An interior cell searches the rows of larger index at fixed offsets from its own: (y + 1, z), then (y - 1, z + 1),
-  // (y, z + 1), (y + 1, z + 1). (Next to a face the larger index can lie on the other side
-  // of the wrap: those cells take the general path.)
+  // An interior cell (no neighbour across a face) searches the rows of larger index at fixed
+  // offsets from its own: (y + 1, z), then (y - 1, z + 1), (y, z + 1), (y + 1, z + 1). Next
+  // to a face a larger index can lie across the wrap: those cells take the general path.
   const std::uint32_t row_x = static_cast<std::uint32_t>(nc[0]), layer = row_x * static_cast<std::uint32_t>(nc[1]);
   const std::array<std::uint32_t, 4> upper_rows = {row_x, layer - row_x, layer, layer + row_x};
   threads = std::max(1, threads);
