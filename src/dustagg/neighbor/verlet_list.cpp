@@ -175,13 +175,14 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
             }
           }
         };
-        if (interior) {
-          search(static_cast<std::uint32_t>(m) + 1, cell_end, std::false_type{});  // the partners after it in its own cell
-          for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1], std::false_type{});
-        } else {
-          search(static_cast<std::uint32_t>(m) + 1, cell_end, std::true_type{});
-          for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1], std::true_type{});
-        }
+        auto search_all = [&](auto wraps) {
+          search(static_cast<std::uint32_t>(m) + 1, cell_end, wraps);  // the partners after it in its own cell
+          for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1], wraps);
+        };
+        if (interior)
+          search_all(std::false_type{});
+        else
+          search_all(std::true_type{});
       }
     }
     out.swap(thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())]);
