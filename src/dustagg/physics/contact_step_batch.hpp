@@ -70,6 +70,10 @@ struct BondedBatch {
   // (step_rolling_slip_batch does it), 1 otherwise (step_bonded_contact does it, and every lane
   // with in_contact 0 is marked 1).
   alignas(64) double needs_scalar[kCapacity];
+  // scratch between the loop's two halves (detail::step_batch_lanes): 1/|r12| [1/m], the JKR
+  // root y = sqrt(a/a0), and whether the lane is still on the batch's path
+  alignas(64) double inv_dist[kCapacity], y_root[kCapacity];
+  alignas(64) double on_path[kCapacity];
 
   ContactStateArrays own_states() { return {n1x, n1y, n1z, n2x, n2y, n2z, twist, x_jkr}; }
   ContactState state(int l) const {
@@ -97,8 +101,16 @@ namespace detail {
 // and image_velocity, the same operations without branches), writing the image's r12, v12
 // and shift back into the lane.
 template <bool kRollingSlip, bool kMinimumImage>
-inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, double dt, BondedBatch& b,
+inline void step_batch_lanes(const PairConstants& pair_constants, double damping_coeff, double dt, BondedBatch& b,
                              const ContactStateArrays states, int n, const Vec3& length, const Vec3& length_rate) {
+  // A copy, which no store to the lanes can alias: else the constants are reloaded in the
+  // loops, and a reload that the compiler moves to the end of the second loop's body stops
+  // it from vectorising that loop.
+  const PairConstants pc = pair_constants;
+  // Two loops over the lanes, not one: the distance, the overlap and the JKR root are one
+  // chain of two square roots and five divisions (about 150 cycles), longer than the CPU's
+  // window of instructions reaches in the one loop, so each lane waited for its chain. Alone in
+  // the first loop, the chains of several lanes overlap. The operations are the same.
 #pragma GCC ivdep
   for (int l = 0; l < n; ++l) {
     // Whether the lane stays on the batch's path; each part below may clear it. Flags are
@@ -122,27 +134,42 @@ inline void step_batch_lanes(const PairConstants& pc, double damping_coeff, doub
       image(b.rz[l], b.vz[l], b.sz[l], length.z, length_rate.z);
     }
     const PairGeometry g{{b.rx[l], b.ry[l], b.rz[l]}, {b.vx[l], b.vy[l], b.vz[l]}, b.r1[l], b.r2[l]};
-    const Vec3 omega1{b.w1x[l], b.w1y[l], b.w1z[l]}, omega2{b.w2x[l], b.w2y[l], b.w2z[l]};
-    const ContactState before = states.get(l);
-    ContactState s = before;
     const BondedKinematics k = bonded_kinematics(g);
     common &= static_cast<std::int64_t>(!is_broken(pc, k.delta));
 
     // The JKR root: step_bonded_contact's loop returns after the first or the second Halley
     // step when they converge (and stays in the safe region in between); else the scalar step.
+    const double x_jkr = states.x_jkr[l];
     const double d = k.delta / pc.delta_c;
     const double c = d / detail::kCbrt6;
-    const double y0 = std::sqrt(s.x_jkr);
+    const double y0 = std::sqrt(x_jkr);
     const double step1 = detail::jkr_halley_step(y0, c);
     const double y1 = y0 - step1;
     const double step2 = detail::jkr_halley_step(y1, c);
     const double y2 = y1 - step2;
     const std::int64_t conv1 = detail::jkr_converged(step1, y1);
     const std::int64_t conv2 = detail::jkr_converged(step2, y2);
-    const std::int64_t usable = (d > -0.99) & (s.x_jkr > detail::kYSafe * detail::kYSafe);  // jkr_guess_usable
+    const std::int64_t usable = (d > -0.99) & (x_jkr > detail::kYSafe * detail::kYSafe);  // jkr_guess_usable
     const std::int64_t safe1 = y1 > detail::kYSafe;
     common &= usable & (conv1 | (safe1 & conv2));
-    const double y = conv1 ? y1 : y2;
+    b.y_root[l] = conv1 ? y1 : y2;
+    b.inv_dist[l] = k.inv_dist;
+    b.on_path[l] = common ? 1.0 : 0.0;
+  }
+
+#pragma GCC ivdep
+  for (int l = 0; l < n; ++l) {
+    std::int64_t common = static_cast<std::int64_t>(b.on_path[l] != 0.0);
+    const PairGeometry g{{b.rx[l], b.ry[l], b.rz[l]}, {b.vx[l], b.vy[l], b.vz[l]}, b.r1[l], b.r2[l]};
+    const Vec3 omega1{b.w1x[l], b.w1y[l], b.w1z[l]}, omega2{b.w2x[l], b.w2y[l], b.w2z[l]};
+    const ContactState before = states.get(l);
+    ContactState s = before;
+    // bonded_kinematics' normal and normal speed, from the first loop's 1/|r12|
+    BondedKinematics k;
+    k.inv_dist = b.inv_dist[l];
+    k.n_c = g.r12 * k.inv_dist;
+    k.v_n = dot(g.v12, k.n_c);
+    const double y = b.y_root[l];
 
     // Small rotations and near-unit renormalisations only (the series branches of rotate and
     // inverse_norm_near_unit: no sqrt, no division); other lanes are handed back.
