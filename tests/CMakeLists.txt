@@ -33,3 +33,19 @@ include(GoogleTest)
 # A hung test fails in minutes, not at CTest's 25-minute default (the slowest takes about a
 # minute under the sanitizers on a 2-core machine).
 gtest_discover_tests(dustagg_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The batch's lane loops must vectorise: a loop that GCC leaves scalar gives the same bits, so
+# no other test sees it, but the contact pass runs about twice as slow. The test compiles each
+# entry point alone with the build's own flags and checks GCC's report of what it vectorised
+# and what it missed. Optimised GCC builds for x86-64-v3 or v4 only: the sanitizers change what
+# vectorises, and without AVX's blends GCC vectorises no version of the batch.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$" AND NOT DUSTAGG_SANITIZE
+   AND dustagg_use_v3)
+  string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+  separate_arguments(batch_probe_flags UNIX_COMMAND "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}")
+  get_directory_property(batch_probe_options COMPILE_OPTIONS)
+  add_test(NAME Build.BatchLaneLoopsVectorise
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vectorization/check_batch_vectorised.sh ${CMAKE_CXX_COMPILER}
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vectorization
+                   ${batch_probe_flags} ${batch_probe_options} ${CMAKE_CXX20_EXTENSION_COMPILE_OPTION})
+endif()

@@ -2,8 +2,8 @@
 //
 // Most steps of most contacts take the same path through step_bonded_contact: not broken,
 // the JKR root converged within two Halley steps of the last one, small pointer rotations,
-// and no clamp acting. The batch computes that path for every contact of a batch in one
-// vectorisable loop (no branches: both sides of each choice are computed and one picked),
+// and no clamp acting. The batch computes that path for every contact of a batch in
+// vectorisable loops (no branches: both sides of each choice are computed and one picked),
 // from the same inline pieces as step_bonded_contact (contact_step.hpp) in the same order,
 // so a contact gets the same bits either way: IEEE arithmetic is the same in a SIMD lane as
 // in a scalar register (no FMA contraction, nothing reassociated; -ffp-contract=off).
@@ -70,7 +70,7 @@ struct BondedBatch {
   // (step_rolling_slip_batch does it), 1 otherwise (step_bonded_contact does it, and every lane
   // with in_contact 0 is marked 1).
   alignas(64) double needs_scalar[kCapacity];
-  // scratch between the loop's two halves (detail::step_batch_lanes): 1/|r12| [1/m], the JKR
+  // scratch between the two loops of detail::step_batch_lanes: 1/|r12| [1/m], the JKR
   // root y = sqrt(a/a0), and whether the lane is still on the batch's path
   alignas(64) double inv_dist[kCapacity], y_root[kCapacity];
   alignas(64) double on_path[kCapacity];
@@ -93,7 +93,7 @@ struct BondedBatch {
 
 namespace detail {
 
-// The batch's loop: without kRollingSlip the common path (no clamp); with it the path of
+// The batch's loops: without kRollingSlip the common path (no clamp); with it the path of
 // contacts whose one event is a rolling slip (which is most of the rest: a relaxing network
 // slips in 10% of its contact steps, 90% of them by rolling alone).
 // With kMinimumImage the lanes hold x1 - x2 and v1 - v2, and the loop first takes the minimum
@@ -109,8 +109,9 @@ inline void step_batch_lanes(const PairConstants& pair_constants, double damping
   const PairConstants pc = pair_constants;
   // Two loops over the lanes, not one: the distance, the overlap and the JKR root are one
   // chain of two square roots and five divisions (about 150 cycles), longer than the CPU's
-  // window of instructions reaches in the one loop, so each lane waited for its chain. Alone in
-  // the first loop, the chains of several lanes overlap. The operations are the same.
+  // window of instructions reaches in a loop of the whole step. Alone in the first loop, the
+  // chains of neighbouring lanes overlap (the batch about 4% faster on a Zen 3;
+  // docs/performance.md, session 23). The operations are the same, and so are the bits.
 #pragma GCC ivdep
   for (int l = 0; l < n; ++l) {
     // Whether the lane stays on the batch's path; each part below may clear it. Flags are
