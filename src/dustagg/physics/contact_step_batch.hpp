@@ -71,7 +71,7 @@ struct BondedBatch {
   // with in_contact 0 is marked 1).
   alignas(64) double needs_scalar[kCapacity];
   // scratch between the two loops of detail::step_batch_lanes: 1/|r12| [1/m], the JKR
-  // root y = sqrt(a/a0), and whether the lane is still on the batch's path
+  // root y = sqrt(a/a0), and whether the lane is still on the batch's path (1 or 0)
   alignas(64) double inv_dist[kCapacity], y_root[kCapacity];
   alignas(64) double on_path[kCapacity];
 
