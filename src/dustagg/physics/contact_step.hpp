@@ -92,13 +92,19 @@ struct BondedKinematics {
   double delta = 0.0;     // overlap r1 + r2 - |r12| [m]
   double v_n = 0.0;       // normal relative speed v12.n_c [m/s]
 };
-[[gnu::always_inline]] inline BondedKinematics bonded_kinematics(const PairGeometry& g) {
+// The normal and the normal speed from a known 1/|r12| (delta left 0): bonded_kinematics'
+// second half, which the batch's second loop takes alone (its first loop has 1/|r12|).
+[[gnu::always_inline]] inline BondedKinematics normal_kinematics(const PairGeometry& g, double inv_dist) {
   BondedKinematics k;
-  const double dist = std::sqrt(norm2(g.r12));
-  k.inv_dist = 1.0 / dist;
+  k.inv_dist = inv_dist;
   k.n_c = g.r12 * k.inv_dist;
-  k.delta = g.r1 + g.r2 - dist;
   k.v_n = dot(g.v12, k.n_c);
+  return k;
+}
+[[gnu::always_inline]] inline BondedKinematics bonded_kinematics(const PairGeometry& g) {
+  const double dist = std::sqrt(norm2(g.r12));
+  BondedKinematics k = normal_kinematics(g, 1.0 / dist);
+  k.delta = g.r1 + g.r2 - dist;
   return k;
 }
 

@@ -165,11 +165,7 @@ inline void step_batch_lanes(const PairConstants& pair_constants, double damping
     const Vec3 omega1{b.w1x[l], b.w1y[l], b.w1z[l]}, omega2{b.w2x[l], b.w2y[l], b.w2z[l]};
     const ContactState before = states.get(l);
     ContactState s = before;
-    // bonded_kinematics' normal and normal speed, from the first loop's 1/|r12|
-    BondedKinematics k;
-    k.inv_dist = b.inv_dist[l];
-    k.n_c = g.r12 * k.inv_dist;
-    k.v_n = dot(g.v12, k.n_c);
+    const BondedKinematics k = normal_kinematics(g, b.inv_dist[l]);  // delta is not needed here
     const double y = b.y_root[l];
 
     // Small rotations and near-unit renormalisations only (the series branches of rotate and
