@@ -2,6 +2,8 @@ add_executable(dustagg_tests
   unit/test_material.cpp
   unit/test_jkr.cpp
   unit/test_collision.cpp
+  unit/test_mix.cpp
+  unit/test_unequal_pairs.cpp
   unit/test_tangential.cpp
   unit/test_vibration.cpp
   unit/test_conservation.cpp

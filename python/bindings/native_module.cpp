@@ -86,6 +86,9 @@ py::dict state_dict(const SimulationState& s) {
   d["box_m"] = py::array_t<double>(3, &s.box_length.x);
   d["x"] = rows3(s.x); d["v"] = rows3(s.v); d["omega"] = rows3(s.omega); d["force"] = rows3(s.force); d["torque"] = rows3(s.torque);
   d["radius"] = column(s.radius);
+  std::vector<std::uint8_t> material = s.material;
+  if (material.empty()) material.assign(s.x.size(), 0);
+  d["material"] = py::array_t<std::uint8_t>(static_cast<py::ssize_t>(material.size()), material.data());
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3> n1, n2;
   std::vector<double> twist, x_jkr;

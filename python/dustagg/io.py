@@ -198,6 +198,7 @@ class State:
     force: np.ndarray            # (N, 3) [N]
     torque: np.ndarray           # (N, 3) [N m]
     radius: np.ndarray           # (N,) [m]
+    material: np.ndarray         # (N,) each monomer's material index (0: [material], 1: [mix])
     contacts: dict               # i, j, n1 (M,3), n2 (M,3), twist_rad, contact_radius_a0 (x = a/a0)
 
 
@@ -206,14 +207,15 @@ def _hex(w):
 
 
 def read_state(path):
-    """A dustagg-state file (version 1, 2 or 3). Contacts: the pairs (i < j) in contact, their
+    """A dustagg-state file (version 1 to 4; 4 is a mix of materials). Contacts: the pairs (i < j) in contact, their
     contact pointers n1, n2 (unit vectors fixed in each monomer), twist angle and the contact
     radius in units of the equilibrium one (the JKR x = a/a0)."""
     with _open_text(path) as f:
         lines = f.read().split("\n")
     head = lines[0].split()
-    if len(head) != 2 or head[0] != "dustagg-state" or head[1] not in ("1", "2", "3"):
-        raise ValueError(f"{path}:1: not a dustagg state file of version 1, 2 or 3")
+    if len(head) != 2 or head[0] != "dustagg-state" or head[1] not in ("1", "2", "3", "4"):
+        raise ValueError(f"{path}:1: not a dustagg state file of version 1 to 4")
+    mixed = head[1] == "4"  # each particle line ends with its material index
     values = {}
     k = 1
     while not lines[k].startswith("particles"):
@@ -221,7 +223,9 @@ def read_state(path):
         values[w[0]] = [int(w[1])] if w[0] == "step" else [_hex(t) for t in w[1:]]
         k += 1
     n = int(lines[k].split()[1])
-    p = np.array([[_hex(t) for t in lines[k + 1 + i].split()] for i in range(n)]).reshape(n, 16)
+    rows = [lines[k + 1 + i].split() for i in range(n)]
+    p = np.array([[_hex(t) for t in r[:16]] for r in rows]).reshape(n, 16)
+    material = np.array([int(r[16]) for r in rows] if mixed else [0] * n, dtype=np.uint8)
     k += 1 + n
     m = int(lines[k].split()[1])
     c = [lines[k + 1 + i].split() for i in range(m)]
@@ -230,14 +234,14 @@ def read_state(path):
     box = values["box"]
     return State(
         step=int(values["step"][0]), time_s=values["time"][0], box_m=np.array(box[:3]), box_rate_m_s=np.array(box[3:6]),
-        x=p[:, 0:3], v=p[:, 3:6], omega=p[:, 6:9], force=p[:, 9:12], torque=p[:, 12:15], radius=p[:, 15],
+        x=p[:, 0:3], v=p[:, 3:6], omega=p[:, 6:9], force=p[:, 9:12], torque=p[:, 12:15], radius=p[:, 15], material=material,
         contacts={"i": ij[:, 0], "j": ij[:, 1], "n1": rest[:, 0:3], "n2": rest[:, 3:6], "twist_rad": rest[:, 6],
                   "contact_radius_a0": rest[:, 7]})
 
 
 def read_extxyz(path):
     """An extended XYZ file as dustagg writes it: {"box_m", "origin_m", "x", "v", "omega",
-    "radius", "info"} (positions as in the file; `info` holds the header's other keys)."""
+    "radius", "material" (a mix's material indices, or None), "info"} (positions as in the file; `info` holds the header's other keys)."""
     import shlex
 
     with _open_text(path) as f:
@@ -270,7 +274,7 @@ def read_extxyz(path):
 
     return {"box_m": np.diag(lattice), "origin_m": origin, "species": [r[0] for r in rows], "x": take("pos"),
             "v": take("velo", "velocities"), "omega": take("omega", "angular_velocities"), "radius": take("radius"),
-            "info": info}
+            "material": None if take("material") is None else take("material").astype(np.uint8), "info": info}
 
 
 def read_trajectory(path):

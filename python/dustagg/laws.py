@@ -29,6 +29,22 @@ class Material:
     def pull_off_force_N(self):          # F_c = 3 pi gamma R
         return 3.0 * math.pi * self.surface_energy_J_m2 * self.reduced_radius_m
 
+    @property
+    def reduced_youngs_modulus_Pa(self):  # E* = E/(2 (1 - nu^2)) for two monomers alike
+        return self.youngs_modulus_Pa / (2.0 * (1.0 - self.poisson_ratio**2))
+
+    @property
+    def contact_radius_m(self):          # a0 = (9 pi gamma R^2/E*)^(1/3), the JKR equilibrium
+        return (9.0 * math.pi * self.surface_energy_J_m2 * self.reduced_radius_m**2 / self.reduced_youngs_modulus_Pa) ** (1.0 / 3.0)
+
+    @property
+    def critical_separation_m(self):     # delta_c = a0^2/(2 6^(1/3) R), where a contact breaks
+        return self.contact_radius_m**2 / (2.0 * 6.0 ** (1.0 / 3.0) * self.reduced_radius_m)
+
+    @property
+    def breaking_energy_J(self):         # E_break = 1.5426 F_c delta_c, equilibrium to breaking
+        return 1.5426 * self.pull_off_force_N * self.critical_separation_m
+
     def rolling_energy_J(self, convention="paper"):
         """Energy to roll a monomer 90 degrees about its partner. "paper" (the default, as in
         the paper's Eq. 1 and in Kataoka et al. 2013's pressure): 12 pi^2 gamma R xi_crit =

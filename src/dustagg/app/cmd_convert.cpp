@@ -2,6 +2,7 @@
 // the files' extensions: a dustagg state (.state, read), extended XYZ (.xyz) and LAMMPS data
 // (.data or .lmp; atom_style sphere, units si). Monomer masses (the XYZ's masses column, the
 // LAMMPS density) come from the material, which the files do not record.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -29,6 +30,7 @@ ParticleFile read_any(const std::string& path) {
     f.velocity = s.v;
     f.angular_velocity = s.omega;
     f.radius = s.radius;
+    f.material = s.material;
     return f;
   }
   throw InputError(path + ": unknown format: give a .state, .xyz, .data or .lmp file");
@@ -48,6 +50,10 @@ void register_convert(CLI::App& app) {
     if (!ends_with(o->out, ".xyz") && !is_lammps(o->out))
       throw InputError(o->out + ": unknown output format: give a .xyz, .data or .lmp file name");
     ParticleFile f = read_any(o->in);
+    // Masses and densities come from the one --material: a mix would be written wrongly.
+    if (std::any_of(f.material.begin(), f.material.end(), [](std::uint8_t k) { return k != 0; }))
+      throw InputError(o->in + ": a mix of materials (its material column or state has monomers of material 1): convert "
+                       "writes one material's masses; a mix's own run folder has its snapshots (.xyz) with both");
     if (f.radius.empty()) f.radius.assign(f.position.size(), m.radius_m);
     std::vector<double> mass, density(f.position.size(), m.density_kg_m3);
     for (double r : f.radius) mass.push_back(4.0 / 3.0 * 3.141592653589793 * r * r * r * m.density_kg_m3);

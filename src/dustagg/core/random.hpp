@@ -21,6 +21,7 @@ enum class RandomStream : std::uint64_t {
   Bcca = 3,         // ballistic cluster-cluster aggregation
   Bpca = 4,         // ballistic particle-cluster aggregation
   Radii = 5,        // monomer radii drawn from a size distribution
+  Mix = 6,          // which monomers of a two-material mix are of the second material
 };
 
 class RandomGenerator {

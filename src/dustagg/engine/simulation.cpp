@@ -22,8 +22,15 @@ Simulation::Simulation(Particles particles, const PeriodicBox& box, const Simula
 
 Simulation::Simulation(const SimulationState& saved, const SimulationSettings& settings)
     : box_(saved.box_length, saved.box_length_rate), settings_(settings) {
-  for (std::size_t i = 0; i < saved.x.size(); ++i)
-    p_.add(saved.x[i], saved.v[i], saved.omega[i], saved.radius[i], settings.material.density_kg_m3);
+  if (!saved.material.empty() && saved.material.size() != saved.x.size())
+    throw std::invalid_argument("the saved state's material indices do not match its particles");
+  for (std::size_t i = 0; i < saved.x.size(); ++i) {
+    const std::uint8_t k = saved.material.empty() ? 0 : saved.material[i];
+    if (k > settings.other_materials.size())
+      throw std::invalid_argument("the saved state's monomer " + std::to_string(i) + " is of material " + std::to_string(k) +
+                                  ", but the run has " + std::to_string(settings.other_materials.size() + 1) + " material(s)");
+    p_.add(saved.x[i], saved.v[i], saved.omega[i], saved.radius[i], settings.material_of(k).density_kg_m3, k);
+  }
   p_.force = saved.force;
   p_.torque = saved.torque;
   setup_species_and_neighbors();
@@ -58,6 +65,7 @@ SimulationState Simulation::capture() const {
   s.boundary_work_J = boundary_work_;
   s.boundary_power_W = boundary_power_;
   s.x = p_.x; s.v = p_.v; s.omega = p_.omega; s.force = p_.force; s.torque = p_.torque; s.radius = p_.radius;
+  if (std::any_of(p_.material.begin(), p_.material.end(), [](std::uint8_t k) { return k != 0; })) s.material = p_.material;
   const auto& pairs = neighbors_.pairs();
   for (std::size_t k = 0; k < pairs.size(); ++k)
     if (contacts_.bonded(k)) s.contacts.push_back({pairs[k].i, pairs[k].j, contacts_.state(k)});
@@ -65,27 +73,36 @@ SimulationState Simulation::capture() const {
 }
 
 void Simulation::setup_species_and_neighbors() {
-  const auto errors = physics::validate(settings_.material);
-  if (!errors.empty()) throw std::invalid_argument("material: " + errors.front());
-  if (p_.size() == 0) throw std::invalid_argument("no particles");
-
-  // One species per distinct radius, each the base material at that radius.
-  std::map<double, std::uint16_t> species_of_radius;
-  for (double r : p_.radius) {
-    if (!(r > 0.0)) throw std::invalid_argument("particle radius must be positive");
-    species_of_radius.emplace(r, 0);
+  for (std::size_t k = 0; k <= settings_.other_materials.size(); ++k) {
+    const auto errors = physics::validate(settings_.material_of(static_cast<std::uint8_t>(k)));
+    if (!errors.empty()) throw std::invalid_argument("material " + std::to_string(k) + ": " + errors.front());
   }
-  if (species_of_radius.size() > 256)
-    throw std::invalid_argument("more than 256 distinct radii: bin them first");
+  if (settings_.other_materials.size() > 254) throw std::invalid_argument("a mix has at most 255 materials");
+  if (p_.size() == 0) throw std::invalid_argument("no particles");
+  if (p_.material.size() != p_.size()) p_.material.assign(p_.size(), 0);
+
+  // One species per distinct (material, radius), each that material at that radius.
+  std::map<std::pair<std::uint8_t, double>, std::uint16_t> species_of;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!(p_.radius[i] > 0.0)) throw std::invalid_argument("particle radius must be positive");
+    if (p_.material[i] > settings_.other_materials.size())
+      throw std::invalid_argument("monomer " + std::to_string(i) + " is of material " + std::to_string(p_.material[i]) +
+                                  ", but the run has " + std::to_string(settings_.other_materials.size() + 1) + " material(s)");
+    species_of.emplace(std::make_pair(p_.material[i], p_.radius[i]), 0);
+  }
+  if (species_of.size() > 256)
+    throw std::invalid_argument("more than 256 distinct (material, radius) species: bin the radii first");
   std::vector<physics::MaterialInputs> species;
-  for (auto& [r, id] : species_of_radius) {
+  double r_max = 0.0;
+  for (auto& [key, id] : species_of) {
     id = static_cast<std::uint16_t>(species.size());
-    physics::MaterialInputs m = settings_.material;
-    m.radius_m = r;
+    physics::MaterialInputs m = settings_.material_of(key.first);
+    m.radius_m = key.second;
     species.push_back(m);
+    r_max = std::max(r_max, key.second);
   }
   n_species_ = static_cast<std::uint16_t>(species.size());
-  for (std::size_t i = 0; i < p_.size(); ++i) p_.species[i] = species_of_radius.at(p_.radius[i]);
+  for (std::size_t i = 0; i < p_.size(); ++i) p_.species[i] = species_of.at({p_.material[i], p_.radius[i]});
   update_per_particle_constants();
   pair_table_.resize(n_species_ * n_species_);
   damping_table_.resize(n_species_ * n_species_);
@@ -105,7 +122,6 @@ void Simulation::setup_species_and_neighbors() {
     if (pc.t_c < base_.t_c) base_ = pc;
   dt_ = settings_.dt_over_tc * base_.t_c;
 
-  const double r_max = species_of_radius.rbegin()->first;
   neighbors_ = VerletList(max_cut, settings_.tuning.skin_over_radius * r_max);
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
   rebuild_neighbors();

@@ -34,7 +34,13 @@ class NumericalFault : public std::runtime_error {
 
 // The model a simulation integrates: what changes its results.
 struct SimulationSettings {
-  physics::MaterialInputs material;  // every monomer is of this material; radii may differ
+  physics::MaterialInputs material;  // material 0: every monomer's unless a mix names others
+  // A mix: materials 1, 2, ... (Particles::material indexes them; at most 255). Each pair
+  // takes its constants from its two monomers' materials and radii (docs/physics.md).
+  std::vector<physics::MaterialInputs> other_materials;
+  const physics::MaterialInputs& material_of(std::uint8_t k) const { return k == 0 ? material : other_materials.at(k - 1u); }
+  // The material whose c_s,eff sets the protocols' speeds: material, or a mix's slowest.
+  const physics::MaterialInputs& protocol_material() const { return physics::slowest_material(material, other_materials); }
   physics::TwistingModulus twisting = physics::TwistingModulus::Reduced;
   double dt_over_tc = 0.1;           // time step in units of t_c of the base material
   double damping_kn = 0.01;          // k_n of the normal dashpot (0 disables it)

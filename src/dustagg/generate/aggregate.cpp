@@ -214,7 +214,32 @@ Aggregate generate_bpca(const std::vector<double>& radii, std::uint64_t seed) {
   return {std::move(cluster.x), mean_of(radii), std::move(cluster.r), "bpca", seed};
 }
 
+std::vector<std::uint8_t> draw_mix(std::size_t n, double fraction, std::uint64_t seed) {
+  if (!(fraction >= 0.0 && fraction <= 1.0)) throw std::invalid_argument("a mix's number fraction lies in [0, 1]");
+  const auto n1 = static_cast<std::size_t>(std::llround(fraction * static_cast<double>(n)));
+  // The first n1 of a random permutation (Fisher-Yates from the end, one draw per place).
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  RandomGenerator rng(seed, RandomStream::Mix);
+  for (std::size_t k = 0; k < n1; ++k) {
+    const std::size_t pick = k + std::min(n - k - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n - k)));
+    std::swap(order[k], order[pick]);
+  }
+  std::vector<std::uint8_t> material(n, 0);
+  for (std::size_t k = 0; k < n1; ++k) material[order[k]] = 1;
+  return material;
+}
+
 Aggregate generate_aggregate(const GenerateConfig& g, double radius_m) {
+  if (g.mixed()) {
+    const std::vector<std::uint8_t> material = draw_mix(g.n, g.mix_number_fraction, g.seed);
+    std::vector<double> radii = g.radii.identical() ? std::vector<double>(g.n, 1.0) : draw_radii(g.radii, 1.0, g.n, g.seed);
+    for (std::size_t k = 0; k < g.n; ++k) radii[k] *= material[k] ? g.mix_radius_m : radius_m;
+    Aggregate a = g.kind == "bcca" ? generate_bcca(radii, g.seed) : generate_bpca(radii, g.seed);
+    a.radius_distribution = g.radii.describe();
+    a.material = material;
+    return a;
+  }
   if (g.radii.identical()) return g.kind == "bcca" ? generate_bcca(g.n, radius_m, g.seed) : generate_bpca(g.n, radius_m, g.seed);
   const std::vector<double> radii = draw_radii(g.radii, radius_m, g.n, g.seed);
   Aggregate a = g.kind == "bcca" ? generate_bcca(radii, g.seed) : generate_bpca(radii, g.seed);

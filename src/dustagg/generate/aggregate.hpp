@@ -26,6 +26,12 @@ struct GenerateConfig {
   std::uint64_t n = 0;
   std::uint64_t seed = 1;
   RadiusDistribution radii;  // identical monomers of the material's radius by default
+  // A two-material mix: this fraction of the monomers (by number, rounded to whole monomers,
+  // chosen at random from the seed) is of material 1, with mean radius mix_radius_m; the
+  // radius distribution, if any, applies to both materials relative to their own radius.
+  double mix_number_fraction = 0.0;
+  double mix_radius_m = 0.0;
+  bool mixed() const { return mix_number_fraction > 0.0; }
 };
 
 struct Aggregate {
@@ -35,6 +41,7 @@ struct Aggregate {
   std::string generator;   // "bcca" | "bpca"
   std::uint64_t seed = 0;
   std::string radius_distribution = "monodisperse";  // RadiusDistribution::describe()
+  std::vector<std::uint8_t> material = {};  // each monomer's material (0 or 1); empty: all 0
   double radius_of(std::size_t k) const { return radii_m.empty() ? radius_m : radii_m[k]; }
 };
 
@@ -44,7 +51,10 @@ Aggregate generate_bpca(std::size_t n, double radius_m, std::uint64_t seed);
 Aggregate generate_bcca(const std::vector<double>& radii_m, std::uint64_t seed);
 Aggregate generate_bpca(const std::vector<double>& radii_m, std::uint64_t seed);
 // A [generate] section: identical monomers of radius_m, or radii drawn from its distribution
-// with mean radius_m (the seed drives both the radii and the aggregation).
+// with mean radius_m (the seed drives both the radii and the aggregation); with a mix, the
+// monomers of material 1 take mix_radius_m instead.
+// Which monomers of n are of material 1: round(fraction n) of them, drawn from the seed.
+std::vector<std::uint8_t> draw_mix(std::size_t n, double fraction, std::uint64_t seed);
 Aggregate generate_aggregate(const GenerateConfig& g, double radius_m);
 
 Vec3 center_of_mass(const std::vector<Vec3>& x);

@@ -140,6 +140,8 @@ ParticleFile parse_extxyz(const std::string& text, const std::string& src) {
       const std::size_t want = f[k] == "radius" ? 1 : 3;
       if (known_real && static_cast<std::size_t>(c) != want)
         throw InputError(where2 + ": property " + f[k] + " must have " + std::to_string(want) + " column(s)");
+      if (f[k] == "material" && (f[k + 1] != "I" || c != 1))
+        throw InputError(where2 + ": property material must be material:I:1 (each monomer's material index)");
       ncols += static_cast<std::size_t>(c);
     }
   }
@@ -152,6 +154,7 @@ ParticleFile parse_extxyz(const std::string& text, const std::string& src) {
   const Column* velo = find("velo");
   const Column* omega = find("omega");
   const Column* radius = find("radius");
+  const Column* material = find("material");
   if (header.count("pbc")) {
     const std::string pbc = header.at("pbc");
     if (pbc == "F F F") out.periodic = false;
@@ -176,6 +179,7 @@ ParticleFile parse_extxyz(const std::string& text, const std::string& src) {
   out.velocity.assign(n, Vec3{});
   out.angular_velocity.assign(n, Vec3{});
   if (radius) out.radius.resize(n);
+  if (material) out.material.resize(n);
   std::vector<double> values(ncols);
   for (long long i = 0; i < n; ++i) {
     const std::string where = src + ":" + std::to_string(i + 3);
@@ -197,6 +201,14 @@ ParticleFile parse_extxyz(const std::string& text, const std::string& src) {
     if (radius) {
       out.radius[i] = unit * values[radius->first];
       if (!(out.radius[i] > 0.0)) throw InputError(where + ": radius must be positive, got " + words[radius->first]);
+    }
+    if (material) {
+      const std::string& w = words[material->first];
+      unsigned k = 0;
+      auto [p, ec] = std::from_chars(w.data(), w.data() + w.size(), k);
+      if (ec != std::errc() || p != w.data() + w.size() || k > 254)
+        throw InputError(where + ": material: '" + w + "' is not a material index (0 for [material], 1 for [mix])");
+      out.material[i] = static_cast<std::uint8_t>(k);
     }
   }
   while (std::getline(in, line))
@@ -225,31 +237,36 @@ std::string species_symbol(const std::string& material_name) {
 
 std::string format_extxyz(const Vec3& L, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
                           const std::vector<Vec3>& omega, const std::vector<double>& radius,
-                          const std::string& header_extra, const std::string& species, const std::vector<double>& mass) {
-  const bool masses = !mass.empty();
+                          const std::string& header_extra, const std::string& species, const std::vector<double>& mass,
+                          const std::vector<std::uint8_t>& material, const std::vector<std::string>& material_species) {
+  const bool masses = !mass.empty(), mixed = !material.empty();
   std::string out;
   char buf[768];
   out += std::to_string(x.size()) + "\n";
   std::snprintf(buf, sizeof buf,
                 "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g %.17g\" "
-                "Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1%s pbc=\"T T T\"",
-                L.x, L.y, L.z, -0.5 * L.x, -0.5 * L.y, -0.5 * L.z, masses ? ":masses:R:1:momenta:R:3" : "");
+                "Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1%s%s pbc=\"T T T\"",
+                L.x, L.y, L.z, -0.5 * L.x, -0.5 * L.y, -0.5 * L.z, masses ? ":masses:R:1:momenta:R:3" : "",
+                mixed ? ":material:I:1" : "");
   out += buf;
   if (!header_extra.empty()) out += " " + header_extra;
   out += "\n";
   for (std::size_t i = 0; i < x.size(); ++i) {
-    int k = std::snprintf(buf, sizeof buf, "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", species.c_str(),
+    const std::string& symbol = mixed ? material_species.at(material[i]) : species;
+    int k = std::snprintf(buf, sizeof buf, "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", symbol.c_str(),
                           x[i].x, x[i].y, x[i].z, v[i].x, v[i].y, v[i].z, omega[i].x, omega[i].y, omega[i].z, radius[i]);
     if (masses)
       k += std::snprintf(buf + k, sizeof buf - static_cast<std::size_t>(k), " %.17g %.17g %.17g %.17g", mass[i],
                          mass[i] * v[i].x, mass[i] * v[i].y, mass[i] * v[i].z);
+    if (mixed) std::snprintf(buf + k, sizeof buf - static_cast<std::size_t>(k), " %u", static_cast<unsigned>(material[i]));
     out += buf;
     out += "\n";
   }
   return out;
 }
 
-std::string format_aggregate_xyz(const Aggregate& a, const std::string& species) {
+std::string format_aggregate_xyz(const Aggregate& a, const std::string& species,
+                                 const std::vector<std::string>& material_species) {
   double extent = 0.0;
   for (const auto& p : a.x) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
   const std::size_t n = a.x.size();
@@ -263,7 +280,12 @@ std::string format_aggregate_xyz(const Aggregate& a, const std::string& species)
   std::string header = extra;
   // Unequal monomers: r0_m is their number mean, and the header names their distribution.
   if (!a.radii_m.empty()) header += " radius_distribution=\"" + a.radius_distribution + "\"";
-  std::string text = format_extxyz({L, L, L}, a.x, std::vector<Vec3>(n), std::vector<Vec3>(n), radius, header, species);
+  if (!a.material.empty()) {
+    const auto n1 = static_cast<std::size_t>(std::count(a.material.begin(), a.material.end(), std::uint8_t{1}));
+    header += " mix_number_fraction=" + std::to_string(static_cast<double>(n1) / static_cast<double>(n));
+  }
+  std::string text = format_extxyz({L, L, L}, a.x, std::vector<Vec3>(n), std::vector<Vec3>(n), radius, header, species, {},
+                                   a.material, material_species);
   // A free aggregate, not a periodic system.
   const std::size_t pbc = text.find("pbc=\"T T T\"");
   if (pbc != std::string::npos) text.replace(pbc, 11, "pbc=\"F F F\"");

@@ -69,7 +69,11 @@ class LineReader {
 }  // namespace
 
 std::string format_state(const SimulationState& s) {
-  std::string out = "dustagg-state 3\n";
+  // Version 4 only for a mix of materials (a material index ends each particle line), so
+  // that a one-material state keeps version 3's bytes.
+  const bool mix = !s.material.empty();
+  if (mix && s.material.size() != s.x.size()) throw std::invalid_argument("format_state: material indices do not match the particles");
+  std::string out = mix ? "dustagg-state 4\n" : "dustagg-state 3\n";
   out += "step " + std::to_string(s.step) + "\ntime";
   put(out, s.time_s);
   out += "\nbox";
@@ -95,6 +99,7 @@ std::string format_state(const SimulationState& s) {
     put(line, s.force[i]);
     put(line, s.torque[i]);
     put(line, s.radius[i]);
+    if (mix) line += " " + std::to_string(s.material[i]);
     out += line.substr(1) + "\n";
   }
   out += "contacts " + std::to_string(s.contacts.size()) + "\n";
@@ -127,8 +132,9 @@ SimulationState parse_state(const std::string& text, const std::string& src) {
   int version = 0;
   r.next("header") >> word >> version;
   // Version 1 had no boundary-work line (it reads as zero work); versions 1 and 2 no breaking
-  // part of the normal channel and no event counts on the ledger line (they read as zero).
-  if (word != "dustagg-state" || version < 1 || version > 3) r.fail("not a dustagg state file of version 1, 2 or 3");
+  // part of the normal channel and no event counts on the ledger line (they read as zero);
+  // version 4 (a mix of materials) ends each particle line with its material index.
+  if (word != "dustagg-state" || version < 1 || version > 4) r.fail("not a dustagg state file of version 1 to 4");
   r.expect_word("step");
   s.step = r.integer();
   r.expect_word("time");
@@ -169,6 +175,11 @@ SimulationState parse_state(const std::string& text, const std::string& src) {
     r.next("a particle line");
     s.x[i] = r.vec(); s.v[i] = r.vec(); s.omega[i] = r.vec(); s.force[i] = r.vec(); s.torque[i] = r.vec();
     s.radius[i] = r.number();
+    if (version >= 4) {
+      const std::uint64_t k = r.integer();
+      if (k > 254) r.fail("a material index is at most 254, got " + std::to_string(k));
+      s.material.push_back(static_cast<std::uint8_t>(k));
+    }
   }
   r.expect_word("contacts");
   const std::uint64_t m = r.integer();

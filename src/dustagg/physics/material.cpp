@@ -88,4 +88,11 @@ PairConstants derive_pair_constants(const MaterialInputs& m1, const MaterialInpu
   return p;
 }
 
+const MaterialInputs& slowest_material(const MaterialInputs& first, const std::vector<MaterialInputs>& others) {
+  const MaterialInputs* slowest = &first;
+  for (const MaterialInputs& m : others)
+    if (effective_sound_speed(m, 1.0) < effective_sound_speed(*slowest, 1.0)) slowest = &m;
+  return *slowest;
+}
+
 }  // namespace dustagg::physics

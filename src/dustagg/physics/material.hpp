@@ -64,5 +64,8 @@ double shear_modulus(const MaterialInputs& m);           // E/(2(1+nu)) [Pa]
 // Kataoka et al. 2013 effective sound speed of a compressed aggregate,
 // sqrt(E_roll/(rho0 r0^3)) phi [m/s], with E_roll of identical monomers.
 double effective_sound_speed(const MaterialInputs& m, double filling_factor);
+// Of a mix's materials, the one of lowest c_s,eff: the protocols set their face speeds by it,
+// so that the mix is compressed and stretched as slowly as its slowest material needs.
+const MaterialInputs& slowest_material(const MaterialInputs& first, const std::vector<MaterialInputs>& others);
 
 }  // namespace dustagg::physics

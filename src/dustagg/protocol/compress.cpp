@@ -65,7 +65,7 @@ CompressResult run_compression(Simulation& sim, const CompressConfig& cfg,
                                const std::function<void(double)>& after_step, CompressProgress& pr,
                                const SnapshotSink& on_snapshot) {
   using Phase = CompressProgress::Phase;
-  const physics::MaterialInputs& m = sim.settings().material;
+  const physics::MaterialInputs& m = sim.settings().protocol_material();
   const double K = physics::effective_sound_speed(m, 1.0);  // c_s,eff = K phi
   double solid = 0.0;
   for (double r : sim.particles().radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;

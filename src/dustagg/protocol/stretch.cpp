@@ -44,9 +44,9 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   StretchResult& res = pr.result;
   if (!pr.begun) res.phi_init = sim.filling_factor();
   // From phi_init, which a checkpoint keeps: the same v_b after a resume.
-  const double v_b = stretch_boundary_speed(cfg, sim.settings().material, res.phi_init);
+  const double v_b = stretch_boundary_speed(cfg, sim.settings().protocol_material(), res.phi_init);
   if (!pr.begun) {
-    const double cs = physics::effective_sound_speed(sim.settings().material, res.phi_init);
+    const double cs = physics::effective_sound_speed(sim.settings().protocol_material(), res.phi_init);
     if (v_b > kStaticBoundarySpeedFactor * cs * (1.0 + 1e-9)) {
       char buf[240];
       std::snprintf(buf, sizeof buf,

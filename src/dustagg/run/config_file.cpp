@@ -193,18 +193,27 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
   c.protocol = top.string("protocol", "converged");
   const ProtocolPreset protocol = protocol_preset(c.protocol);
 
+  auto read_material = [&](TableReader& t, const std::string& preset) {
+    physics::MaterialInputs m = *physics::material_preset(preset);
+    m.radius_m = t.number("radius", m.radius_m);
+    m.density_kg_m3 = t.number("density", m.density_kg_m3);
+    m.surface_energy_J_m2 = t.number("surface_energy", m.surface_energy_J_m2);
+    m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio);
+    m.youngs_modulus_Pa = t.number("youngs_modulus", m.youngs_modulus_Pa);
+    m.rolling_critical_m = t.number("rolling_critical", m.rolling_critical_m);
+    return m;
+  };
   TableReader mat(root["material"].as_table(), "material", src);
-  const std::string preset = mat.string("preset", "ice");
-  c.material = *physics::material_preset(preset);
-  c.material.radius_m = mat.number("radius", c.material.radius_m);
-  c.material.density_kg_m3 = mat.number("density", c.material.density_kg_m3);
-  c.material.surface_energy_J_m2 = mat.number("surface_energy", c.material.surface_energy_J_m2);
-  c.material.poisson_ratio = mat.number("poisson_ratio", c.material.poisson_ratio);
-  c.material.youngs_modulus_Pa = mat.number("youngs_modulus", c.material.youngs_modulus_Pa);
-  c.material.rolling_critical_m = mat.number("rolling_critical", c.material.rolling_critical_m);
+  c.material = read_material(mat, mat.string("preset", "ice"));
   const std::string tw = mat.string("twisting_modulus", "reduced");
   c.twisting = tw == "reduced" ? physics::TwistingModulus::Reduced : physics::TwistingModulus::Sliding;
   mat.reject_unknown();
+
+  TableReader mix(root["mix"].as_table(), "mix", src);
+  if (mix.present()) {
+    if (!mix.has("preset")) throw InputError(src + ": [mix] preset (ice or silicate: the second material) is required");
+    c.mix = read_material(mix, mix.string("preset", ""));
+  }
 
   TableReader part(root["particles"].as_table(), "particles", src);
   TableReader gen(root["generate"].as_table(), "generate", src);
@@ -230,6 +239,9 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
       c.spatial_order = part.string("order", "input") == "spatial";
     }
     part.reject_unknown();
+    for (const char* key : {"number_fraction", "mass_fraction"})
+      if (mix.has(key))
+        throw mix.error_at(key, "applies to [generate] only: with [particles], the file's material column says which monomer is of which material");
   } else {
     GenerateConfig g;
     g.kind = gen.string("kind", "bcca");
@@ -251,9 +263,25 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
         throw InputError(src + ": [generate] " + key + " needs radius_distribution = \"lognormal\" or \"normal\"");
     if (gen.has("radius_min_fraction") && g.radii.kind != "normal")
       throw InputError(src + ": [generate] radius_min_fraction is the truncation of radius_distribution = \"normal\"");
+    if (c.mix) {
+      if (mix.has("number_fraction") == mix.has("mass_fraction"))
+        throw InputError(src + ": [mix] with [generate] needs exactly one of number_fraction and mass_fraction (the share of the second material)");
+      if (mix.has("number_fraction")) {
+        g.mix_number_fraction = mix.number("number_fraction", 0.0);
+      } else {
+        // w = n1 m1/(n0 m0 + n1 m1) -> n1/N = (w/m1)/(w/m1 + (1 - w)/m0), the masses of monomers of mean radius
+        const double w = mix.number("mass_fraction", 0.0);
+        const double m0 = physics::monomer_mass(c.material), m1 = physics::monomer_mass(*c.mix);
+        g.mix_number_fraction = w >= 1.0 ? 1.0 : (w / m1) / (w / m1 + (1.0 - w) / m0);
+      }
+      g.mix_radius_m = c.mix->radius_m;
+      if (!g.radii.identical() && g.radii.bins > 128)
+        throw gen.error_at("radius_bins", "is at most 128 in a mix (each material's radii take their own bins; 256 species in all)");
+    }
     gen.reject_unknown();
     c.generate = g;
   }
+  mix.reject_unknown();
 
   TableReader integ(root["integrator"].as_table(), "integrator", src);
   // Above ~0.3 t_c the normal oscillation (period ~6.3 t_c) is no longer resolved.
@@ -376,6 +404,13 @@ std::string to_toml(const RunConfig& c) {
     << "rolling_critical = " << c.material.rolling_critical_m << "\n"
     << "twisting_modulus = \"" << (c.twisting == physics::TwistingModulus::Reduced ? "reduced" : "sliding") << "\"\n"
     << "\n";
+  if (c.mix) {
+    o << "[mix]\npreset = \"" << c.mix->name << "\"\nradius = " << c.mix->radius_m << "\ndensity = " << c.mix->density_kg_m3
+      << "\nsurface_energy = " << c.mix->surface_energy_J_m2 << "\npoisson_ratio = " << c.mix->poisson_ratio
+      << "\nyoungs_modulus = " << c.mix->youngs_modulus_Pa << "\nrolling_critical = " << c.mix->rolling_critical_m << "\n";
+    if (c.generate) o << "number_fraction = " << c.generate->mix_number_fraction << "\n";
+    o << "\n";
+  }
   if (c.generate) {
     o << "[generate]\nkind = \"" << c.generate->kind << "\"\nn = " << c.generate->n << "\nseed = " << c.generate->seed << "\n";
     // Identical monomers write nothing more, so that their resolved configs (a run's

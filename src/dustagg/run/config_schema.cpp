@@ -32,6 +32,23 @@ const std::vector<ConfigKey> kSchema = {
      "shear modulus of the twisting spring k_t = 16/3 G a0^3: the reduced G1 G2/(G1 + G2) (Wada et al. 2007) "
      "or the sliding G*, a factor 1/(2 - nu) smaller"},
 
+    {"mix", "preset", T::String, "required", 0, 0, false, "", "ice|silicate",
+     "a second material, mixed into the aggregate: material 1 (the [material] section's is material 0); the keys "
+     "below override its single inputs as in [material]. Each pair takes its constants from its two monomers "
+     "(docs/physics.md, \"Unequal monomers\")"},
+    {"mix", "radius", T::Number, "preset's", 0, 1.0, true, "m", "", "monomer radius of the second material"},
+    {"mix", "density", T::Number, "preset's", 0, 1e5, true, "kg/m^3", "", "its density"},
+    {"mix", "surface_energy", T::Number, "preset's", 0, 100, true, "J/m^2", "", "its surface energy"},
+    {"mix", "poisson_ratio", T::Number, "preset's", -0.999, 0.499, false, "", "", "its Poisson's ratio"},
+    {"mix", "youngs_modulus", T::Number, "preset's", 0, 1e13, true, "Pa", "", "its Young's modulus"},
+    {"mix", "rolling_critical", T::Number, "preset's", 0, 1e-3, true, "m", "", "its critical rolling displacement"},
+    {"mix", "number_fraction", T::Number, "with [generate]: this or mass_fraction", 0, 1.0, true, "", "",
+     "with [generate]: the fraction of the monomers of the second material (rounded to whole monomers, chosen at "
+     "random from the seed); with [particles] file, the file's material column says which monomer is which"},
+    {"mix", "mass_fraction", T::Number, "with [generate]: this or number_fraction", 0, 1.0, true, "", "",
+     "with [generate]: the mass fraction of the second material (converted to a number fraction by the "
+     "monomers' masses)"},
+
     {"particles", "file", T::String, "none", 0, 0, false, "path", "",
      "extended XYZ file of the starting monomers (relative to the config file); instead of [generate]"},
     {"particles", "state", T::String, "none", 0, 0, false, "path", "",
@@ -132,7 +149,7 @@ const std::vector<ConfigKey> kSchema = {
      "which contacts slip"},
 };
 
-const std::vector<std::string> kSections = {"", "material", "particles", "generate", "integrator",
+const std::vector<std::string> kSections = {"", "material", "mix", "particles", "generate", "integrator",
                                             "compress", "stretch",   "dynamics", "output"};
 
 const char* type_name(T t) {

@@ -50,14 +50,24 @@ std::string file_checksum(const std::string& path, const char* what) {
   return buf;
 }
 
+// The species symbol of each material index of a run (for a mix's particle files).
+std::vector<std::string> material_species(const SimulationSettings& s) {
+  std::vector<std::string> out{species_symbol(s.material.name)};
+  for (const auto& m : s.other_materials) out.push_back(species_symbol(m.name));
+  return out;
+}
+
 }  // namespace
 
 void write_snapshot(const std::string& path, const Simulation& sim) {
   const Particles& p = sim.particles();
   char extra[128];
   std::snprintf(extra, sizeof extra, "Time=%.17g step=%llu units=SI", sim.time(), static_cast<unsigned long long>(sim.step_count()));
+  // A mix writes its material column; one material writes what it always did.
+  const bool mixed = !sim.settings().other_materials.empty();
   write_file_atomically(path, format_extxyz(sim.box().length(), p.x, p.v, p.omega, p.radius, extra,
-                                            species_symbol(sim.settings().material.name), p.mass));
+                                            species_symbol(sim.settings().material.name), p.mass,
+                                            mixed ? p.material : std::vector<std::uint8_t>{}, material_species(sim.settings())));
 }
 
 // A stretch at or above the bound: its highest mode grows by a factor > 1 per step, and the
@@ -79,7 +89,7 @@ void refuse_unstable_stretch(const StabilityBound& b, double dt_tc, bool own_dt,
 // The steps a compression from the current box to its target is expected to take, by the
 // speed law (for the run's ETA): the shrink, its settling and each snapshot's settling.
 double expected_compression_steps(const CompressConfig& cc, const Simulation& sim, double dt) {
-  const double K = physics::effective_sound_speed(sim.settings().material, 1.0);
+  const double K = physics::effective_sound_speed(sim.settings().protocol_material(), 1.0);
   const double phi0 = sim.filling_factor(), L0 = sim.box().length().x;
   const double L1 = L0 * std::cbrt(phi0 / cc.target_filling_factor);
   double t = 0.0;
@@ -166,6 +176,7 @@ bool RunPipeline::prepare_folder() {
 void RunPipeline::make_simulation() {
   SimulationSettings settings;
   settings.material = cfg_.material;
+  settings.other_materials = cfg_.other_materials();
   settings.twisting = cfg_.twisting;
   settings.dt_over_tc = cfg_.dt_tc;
   settings.damping_kn = cfg_.damping_kn;
@@ -187,7 +198,9 @@ void RunPipeline::make_simulation() {
   }
   Particles particles;
   for (std::size_t i = 0; i < start_.x.size(); ++i)
-    particles.add(start_.x[i], start_.v[i], start_.omega[i], start_.radius[i], cfg_.material.density_kg_m3);
+    particles.add(start_.x[i], start_.v[i], start_.omega[i], start_.radius[i],
+                  settings.material_of(start_.material.empty() ? 0 : start_.material[i]).density_kg_m3,
+                  start_.material.empty() ? 0 : start_.material[i]);
   sim_ = std::make_unique<Simulation>(std::move(particles), PeriodicBox(start_.box), settings);
 }
 
@@ -197,8 +210,8 @@ void RunPipeline::check_before_writing() {
   if (!cfg_.stretch || ckpt_) return;
   // The stretch starts at the compression's target or at the file's filling factor.
   const double phi = cfg_.compress ? cfg_.compress->target_filling_factor : sim_->filling_factor();
-  const double cs = physics::effective_sound_speed(cfg_.material, phi);
-  const double v_b = stretch_boundary_speed(*cfg_.stretch, cfg_.material, phi);
+  const double cs = physics::effective_sound_speed(cfg_.protocol_material(), phi);
+  const double v_b = stretch_boundary_speed(*cfg_.stretch, cfg_.protocol_material(), phi);
   if (v_b >= cs) {
     char buf[300];
     std::snprintf(buf, sizeof buf,
@@ -224,7 +237,7 @@ void RunPipeline::open_outputs() {
   write_file_atomically((out_ / "config.toml").string(), config_text_);
   if (start_.generated)
     write_file_atomically((out_ / "initial.xyz").string(),
-                          format_aggregate_xyz(*start_.generated, species_symbol(cfg_.material.name)));
+                          format_aggregate_xyz(*start_.generated, species_symbol(cfg_.material.name), material_species(sim_->settings())));
   if (!start_.input_index.empty()) write_file_atomically((out_ / "input_order.tsv").string(), format_input_order(start_));
 }
 
@@ -259,6 +272,14 @@ void RunPipeline::begin_summary() {
     summary_["r0_m"] = cfg_.material.radius_m;
     summary_["gamma_J_m2"] = cfg_.material.surface_energy_J_m2;
     summary_["xi_crit_m"] = cfg_.material.rolling_critical_m;
+    if (cfg_.mix) {
+      const auto& mp = sim.particles().material;
+      const auto n1 = std::count(mp.begin(), mp.end(), std::uint8_t{1});
+      summary_["mix"] = {{"material", cfg_.mix->name}, {"r0_m", cfg_.mix->radius_m}, {"gamma_J_m2", cfg_.mix->surface_energy_J_m2},
+                         {"xi_crit_m", cfg_.mix->rolling_critical_m}, {"monomers", n1},
+                         {"number_fraction", static_cast<double>(n1) / static_cast<double>(mp.size())},
+                         {"protocol_material", cfg_.protocol_material().name}};
+    }
     if (placement_)
       summary_["compress"] = {{"initial_box_side_rg", placement_->side_rg},
                               {"initial_box_side_m", start_.box.x},

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dustagg/generate/aggregate.hpp"
 #include "dustagg/physics/material.hpp"
@@ -21,6 +22,12 @@ struct RunConfig {
   std::string source;          // config file path, for messages
   std::string protocol = "converged";  // the preset the defaults came from (protocol/presets.hpp)
   physics::MaterialInputs material;
+  // [mix]: a second material (material 1 of the monomers' material indices); with
+  // [generate], its share is generate->mix_number_fraction.
+  std::optional<physics::MaterialInputs> mix;
+  std::vector<physics::MaterialInputs> other_materials() const { return mix ? std::vector{*mix} : std::vector<physics::MaterialInputs>{}; }
+  // The material whose c_s,eff sets the protocols' speeds (physics::slowest_material).
+  physics::MaterialInputs protocol_material() const { return physics::slowest_material(material, other_materials()); }
   physics::TwistingModulus twisting = physics::TwistingModulus::Reduced;
   std::string particles_file;  // resolved against the config's folder; empty with [generate]
   std::string state_file;      // [particles] state = ...: continue from a saved state

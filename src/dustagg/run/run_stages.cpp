@@ -24,7 +24,7 @@ void RunPipeline::compress_stage() {
   // For the run's ETA: this stage, then a stretch of the box at the target, then dynamics.
   const double L_target = sim.box().length().x * std::cbrt(sim.filling_factor() / cc.target_filling_factor);
   expected_steps_ = expected_compression_steps(cc, sim, sim.dt()) - static_cast<double>(compress_progress_.result.compress_steps) +
-                    (cfg_.stretch ? expected_stretch_steps(*cfg_.stretch, cfg_.material, cc.target_filling_factor, L_target,
+                    (cfg_.stretch ? expected_stretch_steps(*cfg_.stretch, cfg_.protocol_material(), cc.target_filling_factor, L_target,
                                                            stage_dt(cfg_.stretch->dt_tc))
                                   : 0.0) +
                     (cfg_.dynamics ? static_cast<double>(cfg_.dynamics->steps) : 0.0);
@@ -106,10 +106,10 @@ void RunPipeline::stretch_stage() {
   // checkpoint's simulation starts with [integrator] dt_tc); later stages get the integrator's back.
   if (sc.dt_tc > 0) sim.set_dt_over_tc(sc.dt_tc);
   const double phi_start = stretch_progress_.begun ? stretch_progress_.result.phi_init : sim.filling_factor();
-  const double v_b = stretch_boundary_speed(sc, cfg_.material, phi_start);
+  const double v_b = stretch_boundary_speed(sc, cfg_.protocol_material(), phi_start);
   // The stretch's box length at its start, from the one now: phi L_x is constant.
   const double Lx0 = sim.box().length().x * sim.filling_factor() / phi_start;
-  expected_steps_ = expected_stretch_steps(sc, cfg_.material, phi_start, Lx0, sim.dt()) -
+  expected_steps_ = expected_stretch_steps(sc, cfg_.protocol_material(), phi_start, Lx0, sim.dt()) -
                     (stretch_progress_.begun ? static_cast<double>(stretch_progress_.result.steps) : 0.0) +
                     (cfg_.dynamics ? static_cast<double>(cfg_.dynamics->steps) : 0.0);
   steps_at_estimate_ = static_cast<double>(sim.step_count());

@@ -27,6 +27,7 @@ void renumber_spatially(Start& s) {
   s.v = permuted(s.v);
   s.omega = permuted(s.omega);
   s.radius = permuted(s.radius);
+  if (!s.material.empty()) s.material = permuted(s.material);
 }
 
 Start generated_start(const RunConfig& cfg) {
@@ -38,6 +39,7 @@ Start generated_start(const RunConfig& cfg) {
   s.omega.assign(a.x.size(), Vec3{});
   if (a.radii_m.empty()) s.radius.assign(a.x.size(), cfg.material.radius_m);
   else s.radius = a.radii_m;
+  s.material = a.material;
   const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
   double extent = 0.0;
   for (const auto& p : a.x) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
@@ -45,6 +47,7 @@ Start generated_start(const RunConfig& cfg) {
   s.box = {L, L, L};
   s.source = g.kind + " N=" + std::to_string(g.n) + " seed=" + std::to_string(g.seed);
   if (!g.radii.identical()) s.source += " radii " + g.radii.describe();
+  if (g.mixed()) s.source += " mix " + cfg.mix->name + " " + std::to_string(g.mix_number_fraction);
   s.generated = std::move(a);
   return s;
 }
@@ -62,7 +65,23 @@ Start load_start(const RunConfig& cfg) {
   s.x = pf.position;
   s.v = pf.velocity;
   s.omega = pf.angular_velocity;
-  s.radius = pf.radius.empty() ? std::vector<double>(s.x.size(), cfg.material.radius_m) : pf.radius;
+  // A material column needs a [mix] for its 1s; without one the file's monomers are all the
+  // run's material. Without a radius column each monomer takes its material's radius.
+  if (!pf.material.empty()) {
+    for (std::size_t i = 0; i < pf.material.size(); ++i)
+      if (pf.material[i] > (cfg.mix ? 1u : 0u))
+        throw InputError(cfg.particles_file + ":" + std::to_string(i + 3) + ": material " + std::to_string(pf.material[i]) +
+                         (cfg.mix ? ": a run has materials 0 ([material]) and 1 ([mix])"
+                                  : ": the run has one material (0); a second needs a [mix] section in the config"));
+    if (std::any_of(pf.material.begin(), pf.material.end(), [](std::uint8_t k) { return k != 0; })) s.material = pf.material;
+  }
+  if (pf.radius.empty()) {
+    s.radius.resize(s.x.size());
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      s.radius[i] = !s.material.empty() && s.material[i] == 1 ? cfg.mix->radius_m : cfg.material.radius_m;
+  } else {
+    s.radius = pf.radius;
+  }
   // Monomers that overlap by more than a few percent of a radius are far outside the range
   // of the JKR contact (equilibrium overlaps are ~1e-3 r): a wrong unit or a duplicated line.
   const double r_max = *std::max_element(s.radius.begin(), s.radius.end());

@@ -17,6 +17,7 @@ namespace dustagg {
 struct Start {
   std::vector<Vec3> x, v, omega;
   std::vector<double> radius;
+  std::vector<std::uint8_t> material;  // a mix: each monomer's material index; empty: all 0
   Vec3 box;
   std::string source;                 // for messages and summary.json
   std::optional<Aggregate> generated; // with [generate]: written to initial.xyz

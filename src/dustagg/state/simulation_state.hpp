@@ -28,6 +28,7 @@ struct SimulationState {
   double boundary_power_W = 0.0;      // its rate at the last force evaluation
   std::vector<Vec3> x, v, omega, force, torque;
   std::vector<double> radius;
+  std::vector<std::uint8_t> material;  // each monomer's material index; empty: all material 0
   std::vector<SavedContact> contacts;  // sorted by (i, j)
 };
 
