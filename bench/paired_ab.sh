@@ -4,8 +4,9 @@
 # the same minutes of the machine (a virtual machine's speed can drift by tens of per cent
 # between runs a minute apart) and a difference between its two cores cancels in each swap's
 # geometric mean. The run is the benchmark aggregate (bench/make_aggregates.sh), stretched as
-# bench/compare_lammps.sh stretches it, on one thread.
-#   Usage: bench/paired_ab.sh BINARY_A BINARY_B [N=16384] [STEPS=3000] [REPS=12]
+# bench/compare_lammps.sh stretches it, on one thread; AGGREGATE=file.xyz takes that aggregate
+# instead (e.g. a compressed one of unlike monomers, a run's compressed.xyz).
+#   Usage: [AGGREGATE=agg.xyz] bench/paired_ab.sh BINARY_A BINARY_B [N=16384] [STEPS=3000] [REPS=12]
 # Prints each repetition's speeds and the speed ratio B/A: the median and range of the
 # per-swap geometric means, and the geometric mean of all. REPS must be even.
 set -euo pipefail
@@ -14,10 +15,11 @@ cd "$(dirname "$0")/.."
 N=${3:-16384}; STEPS=${4:-3000}; REPS=${5:-12}
 [ $((REPS % 2)) = 0 ] || { echo "REPS must be even (each pair of repetitions swaps the cores), not $REPS"; exit 1; }
 [ "$(nproc)" -ge 2 ] || { echo "needs two cores"; exit 1; }
-bash bench/make_aggregates.sh "$N" >/dev/null
+AGG=${AGGREGATE:-}
+if [ -z "$AGG" ]; then bash bench/make_aggregates.sh "$N" >/dev/null; AGG=bench/data/agg$N.xyz; fi
 W=out/paired_ab; rm -rf $W; mkdir -p $W
 cp "$1" $W/a.bin; cp "$2" $W/b.bin   # private copies: rebuilding the tree must not change them mid-run
-bash bench/aggregate_run_config.sh $W/a.bin bench/data/agg$N.xyz $STEPS 0.05 1000 > $W/run.toml
+bash bench/aggregate_run_config.sh $W/a.bin "$AGG" $STEPS 0.05 1000 > $W/run.toml
 for r in $(seq $REPS); do
   core_a=$((r % 2)); core_b=$((1 - core_a))
   taskset -c $core_a $W/a.bin run $W/run.toml -o $W/a.$r --threads 1 > /dev/null &

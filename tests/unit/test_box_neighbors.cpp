@@ -67,6 +67,28 @@ TEST(Box, MonomerCrossingTheFaceInARunIsRemapped) {
   EXPECT_TRUE(sim.box().contains(sim.particles().x[0]));
 }
 
+// Unlike monomers: with each particle's reach set, the list holds the pairs within their own
+// ranges reach_i + reach_j + margin + skin, as the brute-force reference (radii 0.03-0.1 um,
+// the cells sized for the largest).
+TEST(Neighbors, PairsOwnRangesEqualAllPairsWithinThem) {
+  for (const Vec3 L : {Vec3{3e-6, 1.7e-6, 1.1e-6}, Vec3{0.45e-6, 0.45e-6, 0.45e-6}}) {
+    PeriodicBox box(L, {0.4, -0.1, 0.0});
+    box.advance(2e-7);
+    const auto x = random_points(900, box.length(), 11);
+    RandomGenerator rng(12, RandomStream::TestCluster);
+    std::vector<double> reach(x.size());
+    for (double& r : reach) r = 3e-8 + 7e-8 * rng.uniform();
+    VerletList list(2.05e-7, 0.2e-7);
+    list.set_reach(reach, 0.05e-7);
+    list.build(x, box);
+    const auto want = all_pairs_within(x, box, reach, 0.25e-7);
+    EXPECT_EQ(list.pairs(), want) << "box " << L.x << " " << L.y << " " << L.z;
+    EXPECT_LT(want.size(), all_pairs_within(x, box, 2.25e-7).size());  // fewer than within the largest range
+  }
+  VerletList too_small(1e-7, 1e-8);
+  EXPECT_THROW(too_small.set_reach({6e-8, 6e-8}, 0.0), std::invalid_argument);
+}
+
 TEST(Neighbors, CellListEqualsAllPairsInADeformedBox) {
   for (const Vec3 L : {Vec3{3e-6, 1.7e-6, 1.1e-6}, Vec3{0.5e-6, 2e-6, 0.7e-6}, Vec3{0.45e-6, 0.45e-6, 0.45e-6}}) {
     PeriodicBox box(L, {0.4, -0.1, 0.0});

@@ -11,6 +11,8 @@
 #include "dustagg/box/periodic_box.hpp"
 #include "dustagg/core/random.hpp"
 #include "dustagg/engine/contact_table.hpp"
+#include "dustagg/generate/aggregate.hpp"
+#include "dustagg/generate/small_cluster.hpp"
 #include "dustagg/io/checksum.hpp"
 #include "dustagg/io/state_file.hpp"
 #include "dustagg/physics/contact_step.hpp"
@@ -60,20 +62,23 @@ struct RandomContact {
   ContactState s;
   Vec3 w1, w2;
 };
-// (rolling_displacement, when given, adds a rolling displacement of up to that many critical.)
+// (rolling_displacement, when given, adds a rolling displacement of up to that many critical;
+// r2, when given, is the second monomer's radius, else r.)
 RandomContact random_contact(RandomGenerator& rng, const PairConstants& pc, double r, double displacement = 3.0,
-                             double omega_max = 1e7, double rolling_displacement = -1.0) {
+                             double omega_max = 1e7, double rolling_displacement = -1.0, double r2 = -1.0) {
+  if (r2 < 0) r2 = r;
   const Vec3 n_c = random_unit(rng);
   const double delta = pc.delta_c * (-1.05 + 4.0 * rng.uniform() * rng.uniform());
-  RandomContact c{{n_c * (2 * r - delta), random_unit(rng) * (3.0 * rng.uniform()), r, r}, new_contact_state(n_c), {}, {}};
+  RandomContact c{{n_c * (r + r2 - delta), random_unit(rng) * (3.0 * rng.uniform()), r, r2}, new_contact_state(n_c), {}, {}};
   ContactState& s = c.s;
   const double tilt = displacement * pc.xi_r_crit / pc.R * rng.uniform();
   s.n1 = normalized(s.n1 + tilt * random_unit(rng));
   if (rolling_displacement >= 0) {
-    // Both pointers turned the same way: rolling (xi = R (n1 + n2)) without sliding.
+    // Both pointers turned the same way, their tips by the same distance (r1 dn1 = r2 dn2):
+    // rolling (xi = R (n1 + n2)) without sliding (w = r1 n1 - r2 n2).
     const Vec3 a = (rolling_displacement * pc.xi_r_crit / (2.0 * pc.R) * rng.uniform()) * random_unit(rng);
     s.n1 = normalized(s.n1 + a);
-    s.n2 = normalized(s.n2 + a);
+    s.n2 = normalized(s.n2 + (r / r2) * a);
   }
   s.n2 = normalized(s.n2 + displacement * pc.xi_s_crit / r * rng.uniform() * random_unit(rng));
   const double twist = 2.0 * displacement / 3.0;  // in units of phi_t_crit: 2 for displacement 3
@@ -288,6 +293,75 @@ TEST(ContactStep, BatchEqualsTheOneContactStepBitForBit) {
   EXPECT_GT(turning_handed_back, 100);
 }
 
+// The per-lane batch (unlike monomers: each lane its own radii, constants and damping, its
+// rolling slip D/r_i) against the one-contact step with each lane's own constants, bit for
+// bit, with four kinds of pair mixed in every batch: ice 0.1 on 0.1 um, ice 0.1 on 0.3 um,
+// ice 0.1 on silicate 0.6 um, silicate on silicate.
+TEST(ContactStep, ThePerLaneBatchEqualsTheOneContactStepBitForBit) {
+  MaterialInputs ice = ice_preset(), ice3 = ice_preset(), sil = silicate_preset();
+  ice3.radius_m = 3e-7;
+  struct Kind { PairConstants pc; double damping, r1, r2; int common = 0, slipped = 0; };
+  std::vector<Kind> kinds;
+  for (const auto& [a, b] : {std::pair{ice, ice}, std::pair{ice, ice3}, std::pair{ice, sil}, std::pair{sil, sil}}) {
+    const PairConstants pc = derive_pair_constants(a, b);
+    kinds.push_back({pc, damping_coefficient(pc, 0.01), a.radius_m, b.radius_m});
+  }
+  double t_c = kinds[0].pc.t_c;
+  for (const Kind& k : kinds) t_c = std::min(t_c, k.pc.t_c);
+  const double dt = 0.1 * t_c;
+  RandomGenerator rng(91, RandomStream::TestCluster);
+  BondedBatch batch, slips;
+  int handed_back = 0;
+  for (int round = 0; round < 400; ++round) {
+    RandomContact c[BondedBatch::kCapacity];
+    int kind_of[BondedBatch::kCapacity];
+    const int n = round % 7 == 0 ? 37 : BondedBatch::kCapacity;
+    for (int l = 0; l < n; ++l) {
+      kind_of[l] = static_cast<int>(rng.uniform() * 4.0);
+      const Kind& k = kinds[static_cast<std::size_t>(kind_of[l])];
+      const double u = rng.uniform();
+      c[l] = random_contact(rng, k.pc, k.r1, u < 0.6 ? (u < 0.3 ? 0.3 : 0.9) : 3.0, 1e7, u < 0.3 ? 3.0 : -1.0, k.r2);
+      load_lane(batch, l, c[l]);
+      batch.set_constants(l, k.pc, k.damping);
+      batch.in_contact[l] = 1.0;
+    }
+    // A box far larger than any pair: no image shifts, the geometry as loaded.
+    step_bonded_batch_in_box_per_lane(dt, batch, batch.own_states(), n, {1.0, 1.0, 1.0}, {});
+    int slip_of[BondedBatch::kCapacity], m = 0;
+    for (int l = 0; l < n; ++l)
+      if (batch.needs_scalar[l] == 2.0) {
+        slips.copy_lane_inputs(m, batch, l);
+        slips.set_state(m, c[l].s);  // from the state before the step, as the engine does
+        slip_of[l] = m++;
+      }
+    step_rolling_slip_batch_per_lane(dt, slips, m);
+    for (int l = 0; l < n; ++l) {
+      Kind& k = kinds[static_cast<std::size_t>(kind_of[l])];
+      ContactState s = c[l].s;
+      const BondedStep one = step_bonded_contact(k.pc, k.damping, c[l].g, c[l].w1, c[l].w2, dt, s);
+      const bool other_event = one.broken || one.loss.sliding > 0 || one.loss.twisting > 0;
+      if (batch.needs_scalar[l] == 0.0) {
+        ASSERT_FALSE(other_event || one.loss.rolling > 0) << "round " << round << " lane " << l;
+        ++k.common;
+        expect_same_step(batch, l, one, s, 0.0);
+      } else if (batch.needs_scalar[l] == 2.0 && slips.needs_scalar[slip_of[l]] == 0.0) {
+        ASSERT_FALSE(other_event) << "round " << round << " lane " << l;
+        ++k.slipped;
+        expect_same_step(slips, slip_of[l], one, s, slips.loss_rolling[slip_of[l]]);
+      } else {
+        ++handed_back;
+      }
+    }
+  }
+  for (const Kind& k : kinds) {
+    std::printf("per-lane batch, r1 = %.2g m, r2 = %.2g m: %d on the common path, %d through a rolling slip\n", k.r1, k.r2,
+                k.common, k.slipped);
+    EXPECT_GT(k.common, 250);
+    EXPECT_GT(k.slipped, 100);
+  }
+  EXPECT_GT(handed_back, 3000);
+}
+
 // The engine's batch takes the minimum image itself: given x1 - x2 and v1 - v2 of a pair
 // whose second monomer is any of 27 images away in a moving box, it finds the image, the shift
 // and the image velocity PeriodicBox finds, and then steps the contact to the bits of the
@@ -401,6 +475,57 @@ TEST(ContactStep, EngineWithAndWithoutTheBatchGivesTheSameBits) {
   EXPECT_TRUE(same_bits(a.total(), b.total()));
   EXPECT_GT(a.sliding, 0.0);
   EXPECT_GT(a.rolling, 0.0);
+}
+
+// Unlike monomers in the engine: a BCCA of 512 with log-normal radii (8 bins) and a quarter of
+// silicate among the ice, jostled in a stretching box. The per-lane batch, the one-contact
+// path, the batch of like monomers only, and a neighbour list of every pair within the
+// largest monomers' range write the same bits.
+TEST(ContactStep, UnlikeMonomersWithAndWithoutTheBatchGiveTheSameBits) {
+  GenerateConfig g;
+  g.n = 512;
+  g.seed = 4;
+  g.radii.kind = "lognormal";
+  g.radii.relative_sd = 0.3;
+  g.radii.bins = 8;
+  g.mix_number_fraction = 0.25;
+  g.mix_radius_m = 1.5e-7;
+  const Aggregate a = generate_aggregate(g, 1e-7);
+  MaterialInputs sil = silicate_preset();
+  sil.radius_m = g.mix_radius_m;
+  std::vector<Vec3> v(a.x.size()), w(a.x.size());
+  jostle(v, w, 2.0, 8e6, 7);
+  auto make = [&](bool batch, bool unlike) {
+    SimulationSettings s = fixtures::ice_settings(0.01);
+    s.other_materials = {sil};
+    s.tuning.batch_contact_pass = batch;
+    s.tuning.batch_unlike_monomers = unlike;
+    Particles p;
+    for (std::size_t i = 0; i < a.x.size(); ++i)
+      p.add(a.x[i], v[i], w[i], a.radii_m[i], a.material[i] ? sil.density_kg_m3 : 1000.0, a.material[i]);
+    double extent = 0.0;
+    for (const Vec3& x : a.x) extent = std::max({extent, std::abs(x.x), std::abs(x.y), std::abs(x.z)});
+    const double L = 2.0 * (extent + 4e-7);
+    Simulation sim(std::move(p), PeriodicBox({L, L, L}), s);
+    sim.set_length_rate({0.4, 0.0, -0.2});
+    return sim;
+  };
+  Simulation per_lane = make(true, true), one_at_a_time = make(false, false), like_only = make(true, false);
+  Simulation widest = make(true, true);  // every pair listed within the largest monomers' range
+  {
+    SimulationSettings s = widest.settings();
+    s.tuning.pair_ranges = false;
+    widest = Simulation(widest.capture(), s);
+    widest.set_length_rate({0.4, 0.0, -0.2});
+  }
+  EXPECT_LT(per_lane.pairs().size() * 3, widest.pairs().size());  // the pairs' own ranges list far fewer
+  for (Simulation* s : {&per_lane, &one_at_a_time, &like_only, &widest}) s->run(600);
+  fixtures::expect_identical(per_lane.capture(), one_at_a_time.capture());
+  fixtures::expect_identical(per_lane.capture(), like_only.capture());
+  fixtures::expect_identical(per_lane.capture(), widest.capture());
+  EXPECT_TRUE(same_bits(per_lane.ledger().total(), one_at_a_time.ledger().total()));
+  EXPECT_GT(per_lane.ledger().sliding, 0.0);
+  EXPECT_GT(per_lane.ledger().rolling, 0.0);
 }
 
 // The drift of equal monomers takes 1/m, 1/I and the radius from registers: the same bits as

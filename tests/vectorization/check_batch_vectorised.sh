@@ -17,7 +17,7 @@ lines=$(awk '/inline void step_batch_lanes\(/ {inside = 1} inside && /for \(int 
 [ -n "$lines" ] || { echo "no lane loops found in $header (has step_batch_lanes moved?)"; exit 1; }
 mkdir -p "$work"
 status=0
-for entry in 1 2 3; do
+for entry in 1 2 3 4 5; do
   report=$work/batch_loops_$entry.vec.txt
   rm -f "$report"  # GCC appends to the file
   "$cxx" "$@" -I"$src/src" -DBATCH_ENTRY=$entry -c "$src/tests/vectorization/batch_loops.cpp" \

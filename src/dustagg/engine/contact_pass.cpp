@@ -225,6 +225,9 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
                             physics::BondedBatch& slips, int* slip_lane_of) {
   const auto& pairs = neighbors_.pairs();
   const int n = static_cast<int>(k_last - k_first);
+  // One species: one set of pair constants and equal radii for every lane (set once, in
+  // pass_blocks_of); several: each lane its own (the per-lane batch).
+  const bool per_lane = n_species_ > 1;
   // The next chunk's states, which the batch reads and writes after this one: a prefetch
   // into the cache while this chunk runs (the table outgrows the cache for N >~ 10^4).
   if (k_last + physics::BondedBatch::kCapacity <= contacts_.size()) {
@@ -249,22 +252,38 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
     const Vec3& w2 = p_.omega[j];
     batch.w1x[l] = w1.x; batch.w1y[l] = w1.y; batch.w1z[l] = w1.z;
     batch.w2x[l] = w2.x; batch.w2y[l] = w2.y; batch.w2z[l] = w2.z;
+    if (per_lane) {  // unlike monomers: the lane's radii and its pair's constants
+      batch.r1[l] = p_.radius[i];
+      batch.r2[l] = p_.radius[j];
+      const std::size_t table = p_.species[i] * n_species_ + p_.species[j];
+      batch.set_constants(l, pair_table_[table], damping_table_[table]);
+    }
   }
-  physics::step_bonded_batch_in_box(pair_table_[0], damping_table_[0], dt_drift, batch, contacts_.states_from(k_first), n,
-                                    box_.length(), box_.length_rate());
+  if (per_lane)
+    physics::step_bonded_batch_in_box_per_lane(dt_drift, batch, contacts_.states_from(k_first), n, box_.length(), box_.length_rate());
+  else
+    physics::step_bonded_batch_in_box(pair_table_[0], damping_table_[0], dt_drift, batch, contacts_.states_from(k_first), n,
+                                      box_.length(), box_.length_rate());
   // The contacts whose one event is a rolling slip, again from their states before the step
   // (which the batch left in the table).
   int m = 0;
   for (int l = 0; l < n; ++l) {
     if (batch.needs_scalar[l] != 2.0) continue;
-    slips.rx[m] = batch.rx[l]; slips.ry[m] = batch.ry[l]; slips.rz[m] = batch.rz[l];
-    slips.vx[m] = batch.vx[l]; slips.vy[m] = batch.vy[l]; slips.vz[m] = batch.vz[l];
-    slips.w1x[m] = batch.w1x[l]; slips.w1y[m] = batch.w1y[l]; slips.w1z[m] = batch.w1z[l];
-    slips.w2x[m] = batch.w2x[l]; slips.w2y[m] = batch.w2y[l]; slips.w2z[m] = batch.w2z[l];
+    if (per_lane) {
+      slips.copy_lane_inputs(m, batch, l);
+    } else {
+      slips.rx[m] = batch.rx[l]; slips.ry[m] = batch.ry[l]; slips.rz[m] = batch.rz[l];
+      slips.vx[m] = batch.vx[l]; slips.vy[m] = batch.vy[l]; slips.vz[m] = batch.vz[l];
+      slips.w1x[m] = batch.w1x[l]; slips.w1y[m] = batch.w1y[l]; slips.w1z[m] = batch.w1z[l];
+      slips.w2x[m] = batch.w2x[l]; slips.w2y[m] = batch.w2y[l]; slips.w2z[m] = batch.w2z[l];
+    }
     slips.set_state(m, contacts_.state(k_first + static_cast<std::size_t>(l)));
     slip_lane_of[l] = m++;
   }
-  if (m > 0) physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
+  if (m > 0) {
+    if (per_lane) physics::step_rolling_slip_batch_per_lane(dt_drift, slips, m);
+    else physics::step_rolling_slip_batch(pair_table_[0], damping_table_[0], dt_drift, slips, m);
+  }
 }
 
 // The pass's serial set-up: the balancer's step, the ownership where the pairs or the split
@@ -293,8 +312,9 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
   }
   if (owners_for_threads_ != threads) assign_owners(threads);
   const bool any_shared = !shared_particles_.empty();
-  // The batch path needs one set of pair constants for the whole batch: one species.
-  const bool use_batch = settings_.tuning.batch_contact_pass && !settings_.tuning.plain_contact_pass && n_species_ == 1;
+  // The batch path: one species with one set of pair constants, several with each lane's own.
+  const bool use_batch = settings_.tuning.batch_contact_pass && !settings_.tuning.plain_contact_pass &&
+                         (n_species_ == 1 || settings_.tuning.batch_unlike_monomers);
   if (batches_.size() < 2 * static_cast<std::size_t>(threads)) batches_.resize(2 * static_cast<std::size_t>(threads));
 
   // Phase 1 (pass_blocks_of), one range of blocks per thread: each pair adds its forces
@@ -327,7 +347,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     }
   physics::BondedBatch& batch = batches_[2 * static_cast<std::size_t>(t)];
   physics::BondedBatch& slips = batches_[2 * static_cast<std::size_t>(t) + 1];
-  if (use_batch)  // one species: every lane has the same radii
+  if (use_batch && n_species_ == 1)  // one species: every lane has the same radii
     for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
       batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
   int slip_lane_of[physics::BondedBatch::kCapacity];

@@ -14,6 +14,13 @@ struct EngineTuning {
   // Step the bonded contacts that take the common path in SIMD batches
   // (physics/contact_step_batch.hpp; same bits as without). Off: one contact at a time. For tests.
   bool batch_contact_pass = true;
+  // Unlike monomers (several species) in the batch too, each lane with its own pair's
+  // constants (the per-lane batch). Off: their contacts one at a time. For tests and timing.
+  bool batch_unlike_monomers = true;
+  // Unlike monomers: the neighbour list holds each pair within its own range (radii plus the
+  // largest delta_c plus the skin; neighbor/verlet_list.hpp) rather than within the largest
+  // monomers'. Off: the largest range for every pair. For tests and timing.
+  bool pair_ranges = true;
   // From this many monomers on, the contact pass prefetches the data of each pair's second
   // monomer (which lies anywhere ahead along the Morton curve) into L2, one batch chunk
   // ahead. Below it the data mostly fit in the caches and the prefetches cost more than they

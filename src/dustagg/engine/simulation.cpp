@@ -122,7 +122,16 @@ void Simulation::setup_species_and_neighbors() {
     if (pc.t_c < base_.t_c) base_ = pc;
   dt_ = settings_.dt_over_tc * base_.t_c;
 
+  // Unlike monomers: each pair listed within its own range r_i + r_j + (the largest delta_c)
+  // + skin, not within the largest monomers' (with log-normal radii of relative sd 0.47, 34
+  // listed pairs per contact, each stepped for nothing; the pairs left out never touch
+  // before the next build, so the results keep their bits).
+  const bool pair_ranges = n_species_ > 1 && settings_.tuning.pair_ranges;
+  double max_delta_c = 0.0;
+  for (const PairConstants& pc : pair_table_) max_delta_c = std::max(max_delta_c, pc.delta_c);
+  if (pair_ranges) max_cut = std::max(max_cut, 2.0 * r_max + max_delta_c);
   neighbors_ = VerletList(max_cut, settings_.tuning.skin_over_radius * r_max);
+  if (pair_ranges) neighbors_.set_reach(p_.radius, max_delta_c);
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
   rebuild_neighbors();
 }

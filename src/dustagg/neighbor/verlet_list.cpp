@@ -21,6 +21,15 @@ namespace {
 constexpr std::size_t kMaxCellsPerParticle = 32;
 }  // namespace
 
+void VerletList::set_reach(std::vector<double> reach_m, double margin_m) {
+  reach_ = std::move(reach_m);
+  reach_margin_ = margin_m;
+  double r_max = 0.0;
+  for (double r : reach_) r_max = std::max(r_max, r);
+  if (!reach_.empty() && 2.0 * r_max + margin_m > cutoff_ * (1.0 + 1e-12))
+    throw std::invalid_argument("neighbour reach: two of the largest radii and the margin exceed the cutoff");
+}
+
 void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads) {
   const double range = cutoff_ + skin_;
   const double range2 = range * range;
@@ -61,11 +70,16 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
   prefix_sum(cell_start_);
   sorted_id_.resize(n);
   sorted_x_.resize(n);
+  const bool per_pair = !reach_.empty();
+  if (per_pair && reach_.size() != n) throw std::invalid_argument("neighbour reach: one radius per particle");
+  sorted_reach_.resize(per_pair ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t m = cell_start_[cell_of_[i] + 1]++;
     sorted_id_[m] = static_cast<std::uint32_t>(i);
     sorted_x_[m] = x[i];
+    if (per_pair) sorted_reach_[m] = reach_[i];
   }
+  const double extra = reach_margin_ + skin_;  // a pair's own range: reach_i + reach_j + extra
 
   // The distinct cells within one cell of a particle's own: 3 per axis when the axis has
   // three cells or more, else all of the axis's 1 or 2. The wrap is a comparison, not a
@@ -163,26 +177,35 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
           }
         }
         const Vec3 xi = sorted_x_[m];
+        const double reach_i = per_pair ? sorted_reach_[m] + extra : 0.0;
         // Between cells that do not wrap the plain difference is the minimum image wherever
         // the distance is below the range (each component is then under a third of the box),
         // and further apart neither image is in range: the same pairs without the image test.
-        auto search = [&](std::uint32_t k_first, std::uint32_t k_last, auto wraps) {
+        auto search = [&](std::uint32_t k_first, std::uint32_t k_last, auto wraps, auto own_range) {
           for (std::uint32_t k = k_first; k < k_last; ++k) {
             const Vec3 d = wraps ? box.minimum_image(xi - sorted_x_[k]).dr : xi - sorted_x_[k];
-            if (norm2(d) < range2) {
+            double lim2 = range2;
+            if constexpr (decltype(own_range)::value) {
+              const double lim = reach_i + sorted_reach_[k];
+              lim2 = lim * lim;
+            }
+            if (norm2(d) < lim2) {
               const std::uint32_t j = sorted_id_[k];
               out.push_back({std::min(i, j), std::max(i, j)});
             }
           }
         };
-        auto search_all = [&](auto wraps) {
-          search(static_cast<std::uint32_t>(m) + 1, cell_end, wraps);  // the partners after it in its own cell
-          for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1], wraps);
+        auto search_all = [&](auto wraps, auto own_range) {
+          search(static_cast<std::uint32_t>(m) + 1, cell_end, wraps, own_range);  // the partners after it in its own cell
+          for (int r = 0; r < nranges; ++r) search(ranges[r][0], ranges[r][1], wraps, own_range);
         };
-        if (interior)
-          search_all(std::false_type{});
-        else
-          search_all(std::true_type{});
+        if (per_pair) {
+          if (interior) search_all(std::false_type{}, std::true_type{});
+          else search_all(std::true_type{}, std::true_type{});
+        } else {
+          if (interior) search_all(std::false_type{}, std::false_type{});
+          else search_all(std::true_type{}, std::false_type{});
+        }
       }
     }
     out.swap(thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())]);
@@ -222,6 +245,16 @@ std::vector<NeighborPair> all_pairs_within(const std::vector<Vec3>& x, const Per
   for (std::size_t i = 0; i < x.size(); ++i)
     for (std::size_t j = i + 1; j < x.size(); ++j)
       if (norm(box.minimum_image(x[i] - x[j]).dr) < range)
+        out.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+  return out;
+}
+
+std::vector<NeighborPair> all_pairs_within(const std::vector<Vec3>& x, const PeriodicBox& box,
+                                           const std::vector<double>& reach, double extra) {
+  std::vector<NeighborPair> out;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      if (norm(box.minimum_image(x[i] - x[j]).dr) < reach[i] + reach[j] + extra)
         out.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
   return out;
 }

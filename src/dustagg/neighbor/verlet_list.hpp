@@ -6,7 +6,10 @@
 // cutoff + skin at build time; the list stays valid while
 //     2 max_i |displacement_i| + |L - L_build| < skin,
 // since no pair distance can then have shrunk by more than the skin (a box change moves an
-// image by at most |Delta L|).
+// image by at most |Delta L|). Unlike monomers (set_reach): a pair is listed when its
+// distance is below reach_i + reach_j + margin + skin instead, the pair's own range (the cells
+// keep the side of cutoff + skin, the largest): a polydisperse list then holds the pairs
+// that can touch, not every pair within the largest monomers' range.
 #pragma once
 
 #include <array>
@@ -33,6 +36,10 @@ class VerletList {
   // Rebuilds the list; pairs come sorted by (i, j), whatever the cell layout, and the same
   // on any number of threads (OpenMP; the particles split into one range per thread).
   void build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads = 1);
+  // Per-particle reach (the radii) and the margin beyond contact (the largest delta_c) of the
+  // pairs' own ranges; reach_i + reach_j + margin must not exceed the cutoff. Empty: the
+  // cutoff for every pair.
+  void set_reach(std::vector<double> reach_m, double margin_m);
   // The validity test above, in two parts, so that the integrator takes the largest squared
   // displacement since the build (minimum image) inside its own loop over the monomers.
   bool valid_for(std::size_t n_particles) const { return n_particles == x_at_build_.size(); }
@@ -58,6 +65,8 @@ class VerletList {
   std::vector<std::uint32_t> row_start_;     // the pairs' counting sort: where each particle's row begins
   std::vector<std::uint32_t> sorted_id_;     // the particles sorted by cell (each cell's in increasing order)
   std::vector<Vec3> sorted_x_;               // their positions, in that order
+  std::vector<double> reach_, sorted_reach_;  // set_reach's radii, and in the sorted order
+  double reach_margin_ = 0.0;
   std::vector<std::uint32_t> cell_of_;       // each particle's cell index
   std::vector<std::vector<NeighborPair>> thread_pairs_;  // each thread's range of the list
 };
@@ -65,5 +74,8 @@ class VerletList {
 // Plain O(N^2) reference: every pair i < j closer than `range` in minimum image, sorted.
 std::vector<NeighborPair> all_pairs_within(const std::vector<Vec3>& x, const PeriodicBox& box,
                                            double range);
+// The same for pairs' own ranges: closer than reach_i + reach_j + extra.
+std::vector<NeighborPair> all_pairs_within(const std::vector<Vec3>& x, const PeriodicBox& box,
+                                           const std::vector<double>& reach, double extra);
 
 }  // namespace dustagg

@@ -53,6 +53,12 @@ struct BondedBatch {
   alignas(64) double w1x[kCapacity], w1y[kCapacity], w1z[kCapacity];  // omega of 1 [rad/s]
   alignas(64) double w2x[kCapacity], w2y[kCapacity], w2z[kCapacity];  // omega of 2 [rad/s]
   alignas(64) double in_contact[kCapacity];  // 1 for a lane that holds a contact, 0 to skip it
+  // in, for the per-lane entry points (unlike monomers: each lane its pair's constants): the
+  // constants the common path reads, and the damping coefficient
+  alignas(64) double c_R[kCapacity], c_delta_c[kCapacity], c_F_c[kCapacity];
+  alignas(64) double c_k_s[kCapacity], c_k_r[kCapacity], c_k_t[kCapacity];
+  alignas(64) double c_xi_s_crit[kCapacity], c_xi_r_crit[kCapacity], c_phi_t_crit[kCapacity];
+  alignas(64) double c_damping[kCapacity];
   // in and out: the contact state, where step_bonded_batch is not given the table's
   alignas(64) double n1x[kCapacity], n1y[kCapacity], n1z[kCapacity];
   alignas(64) double n2x[kCapacity], n2y[kCapacity], n2z[kCapacity];
@@ -76,6 +82,32 @@ struct BondedBatch {
   alignas(64) double on_path[kCapacity];
 
   ContactStateArrays own_states() { return {n1x, n1y, n1z, n2x, n2y, n2z, twist, x_jkr}; }
+  void set_constants(int l, const PairConstants& pc, double damping_coeff) {
+    c_R[l] = pc.R; c_delta_c[l] = pc.delta_c; c_F_c[l] = pc.F_c;
+    c_k_s[l] = pc.k_s; c_k_r[l] = pc.k_r; c_k_t[l] = pc.k_t;
+    c_xi_s_crit[l] = pc.xi_s_crit; c_xi_r_crit[l] = pc.xi_r_crit; c_phi_t_crit[l] = pc.phi_t_crit;
+    c_damping[l] = damping_coeff;
+  }
+  // Lane l's constants as a PairConstants (the fields the common path reads; the rest zero).
+  PairConstants lane_constants(int l) const {
+    PairConstants pc;
+    pc.R = c_R[l]; pc.delta_c = c_delta_c[l]; pc.F_c = c_F_c[l];
+    pc.k_s = c_k_s[l]; pc.k_r = c_k_r[l]; pc.k_t = c_k_t[l];
+    pc.xi_s_crit = c_xi_s_crit[l]; pc.xi_r_crit = c_xi_r_crit[l]; pc.phi_t_crit = c_phi_t_crit[l];
+    return pc;
+  }
+  // Copies lane l of `from` (geometry, spins, radii, constants) into lane m, its state apart.
+  void copy_lane_inputs(int m, const BondedBatch& from, int l) {
+    rx[m] = from.rx[l]; ry[m] = from.ry[l]; rz[m] = from.rz[l];
+    vx[m] = from.vx[l]; vy[m] = from.vy[l]; vz[m] = from.vz[l];
+    w1x[m] = from.w1x[l]; w1y[m] = from.w1y[l]; w1z[m] = from.w1z[l];
+    w2x[m] = from.w2x[l]; w2y[m] = from.w2y[l]; w2z[m] = from.w2z[l];
+    r1[m] = from.r1[l]; r2[m] = from.r2[l];
+    c_R[m] = from.c_R[l]; c_delta_c[m] = from.c_delta_c[l]; c_F_c[m] = from.c_F_c[l];
+    c_k_s[m] = from.c_k_s[l]; c_k_r[m] = from.c_k_r[l]; c_k_t[m] = from.c_k_t[l];
+    c_xi_s_crit[m] = from.c_xi_s_crit[l]; c_xi_r_crit[m] = from.c_xi_r_crit[l]; c_phi_t_crit[m] = from.c_phi_t_crit[l];
+    c_damping[m] = from.c_damping[l];
+  }
   ContactState state(int l) const {
     return {{n1x[l], n1y[l], n1z[l]}, {n2x[l], n2y[l], n2z[l]}, twist[l], x_jkr[l]};
   }
@@ -99,14 +131,16 @@ namespace detail {
 // With kMinimumImage the lanes hold x1 - x2 and v1 - v2, and the loop first takes the minimum
 // image in a box of `length` whose faces move at `length_rate` (PeriodicBox::minimum_image
 // and image_velocity, the same operations without branches), writing the image's r12, v12
-// and shift back into the lane.
-template <bool kRollingSlip, bool kMinimumImage>
+// and shift back into the lane. With kPerLane each lane takes its own constants and damping
+// coefficient (b.c_*; pair_constants and damping_coeff are not read) and its rolling slip
+// moves pointer i by D/r_i (rolling_slip for any pair, without its branch).
+template <bool kRollingSlip, bool kMinimumImage, bool kPerLane = false>
 inline void step_batch_lanes(const PairConstants& pair_constants, double damping_coeff, double dt, BondedBatch& b,
                              const ContactStateArrays states, int n, const Vec3& length, const Vec3& length_rate) {
   // A copy, which no store to the lanes can alias: else the constants are reloaded in the
   // loops, and a reload that the compiler moves to the end of the second loop's body stops
   // it from vectorising that loop.
-  const PairConstants pc = pair_constants;
+  const PairConstants shared_pc = pair_constants;
   // Two loops over the lanes, not one: the distance, the overlap and the JKR root are one
   // chain of two square roots and five divisions (about 150 cycles), longer than the CPU's
   // window of instructions reaches in a loop of the whole step. Alone in the first loop, the
@@ -114,6 +148,7 @@ inline void step_batch_lanes(const PairConstants& pair_constants, double damping
   // operations are the same, and so are the bits.
 #pragma GCC ivdep
   for (int l = 0; l < n; ++l) {
+    const PairConstants pc = kPerLane ? b.lane_constants(l) : shared_pc;
     // Whether the lane stays on the batch's path; each part below may clear it. Flags are
     // 64-bit integers, the width of a double lane (bools would make the vectoriser pick byte
     // lanes and give up).
@@ -160,6 +195,8 @@ inline void step_batch_lanes(const PairConstants& pair_constants, double damping
 
 #pragma GCC ivdep
   for (int l = 0; l < n; ++l) {
+    const PairConstants pc = kPerLane ? b.lane_constants(l) : shared_pc;
+    const double damping_l = kPerLane ? b.c_damping[l] : damping_coeff;
     std::int64_t common = static_cast<std::int64_t>(b.on_path[l] != 0.0);
     const PairGeometry g{{b.rx[l], b.ry[l], b.rz[l]}, {b.vx[l], b.vy[l], b.vz[l]}, b.r1[l], b.r2[l]};
     const Vec3 omega1{b.w1x[l], b.w1y[l], b.w1z[l]}, omega2{b.w2x[l], b.w2y[l], b.w2z[l]};
@@ -194,12 +231,24 @@ inline void step_batch_lanes(const PairConstants& pair_constants, double damping
     if constexpr (kRollingSlip) {
       // Wada's order as in step_bonded_contact: sliding (none here), rolling, twisting (none).
       common &= rolls;
-      b.loss_rolling[l] = rolling_slip(pc, xi2, xi, s);
+      if constexpr (kPerLane) {
+        // rolling_slip(pc, g, ...) without its branch: D/(2R) for equal radii, D/r_i else.
+        const bool equal = g.r1 == g.r2;
+        const double xi_len = std::sqrt(xi2);
+        const Vec3 D = (1.0 - pc.xi_r_crit / xi_len) * xi;
+        const double D2 = norm2(D);
+        s.n1 = detail::slipped_pointer(s.n1, D, D2, equal ? 2.0 * pc.R : g.r1);
+        s.n2 = detail::slipped_pointer(s.n2, D, D2, equal ? 2.0 * pc.R : g.r2);
+        xi = pc.R * (s.n1 + s.n2);
+        b.loss_rolling[l] = pc.k_r * pc.xi_r_crit * (xi_len - pc.xi_r_crit);
+      } else {
+        b.loss_rolling[l] = rolling_slip(pc, xi2, xi, s);
+      }
       zeta = sliding_displacement(g, s, k.n_c, w_n);
     }
 
     ContactForces f;
-    bonded_forces(pc, damping_coeff, g, k, y, w_n, zeta, xi, s, f);
+    bonded_forces(pc, damping_l, g, k, y, w_n, zeta, xi, s, f);
 
     const std::int64_t done = kRollingSlip ? common : common & (1 - rolls);
     b.needs_scalar[l] = done ? 0.0 : ((!kRollingSlip && common) ? 2.0 : 1.0);
@@ -226,6 +275,19 @@ inline void step_batch_lanes(const PairConstants& pair_constants, double damping
 inline void step_bonded_batch_in_box(const PairConstants& pc, double damping_coeff, double dt, BondedBatch& b,
                                      const ContactStateArrays states, int n, const Vec3& length, const Vec3& length_rate) {
   detail::step_batch_lanes<false, true>(pc, damping_coeff, dt, b, states, n, length, length_rate);
+}
+
+// The engine's batch for unlike monomers: as step_bonded_batch_in_box, each lane with its
+// own radii (b.r1, b.r2) and constants (b.set_constants).
+inline void step_bonded_batch_in_box_per_lane(double dt, BondedBatch& b, const ContactStateArrays states, int n,
+                                              const Vec3& length, const Vec3& length_rate) {
+  detail::step_batch_lanes<false, true, true>(PairConstants{}, 0.0, dt, b, states, n, length, length_rate);
+}
+
+// The rolling-slip batch for unlike monomers (each lane its own radii and constants).
+inline void step_rolling_slip_batch_per_lane(double dt, BondedBatch& b, int n) {
+  for (int l = 0; l < n; ++l) b.in_contact[l] = 1.0;
+  detail::step_batch_lanes<true, false, true>(PairConstants{}, 0.0, dt, b, b.own_states(), n, {}, {});
 }
 
 // The same with every lane 0..n-1 a contact, its state in the batch's own arrays.
