@@ -2,6 +2,7 @@
 // and a law taken from a sweep table.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -80,4 +81,33 @@ TEST(ModelCli, PhiRangeWritesATable) {
   int rows = 0;
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, 5);
+}
+
+// --law dustagg: C from dustagg's calibration at the material's delta_c/r0 (the constants
+// are studies/universality/trend.json's); an inversion for r0 or gamma, on which C depends,
+// reaches the fixed point where the forward law gives back the strength; it refuses a C of
+// the user's beside it, and says when delta_c/r0 lies outside the calibration.
+TEST(ModelCli, TheDustaggLawIsTheStudysCalibrationAndInvertsConsistently) {
+  std::ifstream f(std::string(DUSTAGG_SOURCE_DIR) + "/studies/universality/trend.json");
+  ASSERT_TRUE(f) << "studies/universality/trend.json";
+  const auto t = nlohmann::json::parse(f);
+  const auto fwd = nlohmann::json::parse(model("strength --material ice --radius 3e-7 --phi 0.2 --law dustagg --json").out);
+  const double x = 8.4224802e-3 / std::pow(3.0, 2.0 / 3.0);  // delta_c/r0 of ice at 0.3 um (~r0^(-2/3))
+  const double C = t["a"].get<double>() + t["b"].get<double>() * std::log10(x);
+  EXPECT_NEAR(fwd["C"].get<double>(), C, 1e-4 * C);
+  const double l = std::log10(x);
+  EXPECT_NEAR(fwd["C_sigma"].get<double>(),
+              std::sqrt(t["var_a"].get<double>() + l * l * t["var_b"].get<double>() + 2 * l * t["cov_ab"].get<double>()), 1e-3 * C);
+  EXPECT_TRUE(fwd["warnings"].empty());
+  const double P = fwd["tensile_strength_Pa"].get<double>();
+  const auto r = nlohmann::json::parse(model("radius --material ice --phi 0.2 --law dustagg --json --strength " + std::to_string(P)).out);
+  EXPECT_NEAR(r["radius_m"].get<double>(), 3e-7, 1e-12);
+  const auto g = nlohmann::json::parse(model("gamma --material ice --radius 3e-7 --phi 0.2 --law dustagg --json --strength " + std::to_string(P)).out);
+  EXPECT_NEAR(g["gamma_J_m2"].get<double>(), 0.1, 1e-7);
+  const Result both = model("strength --material ice --phi 0.2 --law dustagg --C 0.1");
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.err.find("--law dustagg"), std::string::npos) << both.err;
+  const auto far = nlohmann::json::parse(model("radius --material silicate --phi 0.2 --strength 3..200 --law dustagg --json").out);
+  ASSERT_EQ(far["warnings"].size(), 2u);  // both ends: 67P's radii put delta_c/r0 below the calibration
+  EXPECT_NE(far["warnings"][0].get<std::string>().find("extrapolation"), std::string::npos);
 }

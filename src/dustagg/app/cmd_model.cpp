@@ -55,6 +55,9 @@ struct ModelOptions {
   double C = 0.12, beta = 1.8, P0 = 0;
   CLI::Option *o_C = nullptr, *o_P0 = nullptr;
   std::string fit_table;
+  std::string law_name = "paper";  // --law: paper | dustagg
+  CLI::Option* o_law = nullptr;
+  double C_sigma = 0.0;            // with --law dustagg: the calibration's standard error of C
   std::string phi, strength;
   int points = 50;
   std::string output, plot;
@@ -132,7 +135,40 @@ StrengthLaw law_from_fit(ModelOptions& o, double gamma, double r0) {
   return law;
 }
 
-StrengthLaw resolve_law(ModelOptions& o, double gamma, double r0) {
+// --law dustagg: C from dustagg's calibration at the material's delta_c/r0, beta = 1.8.
+StrengthLaw dustagg_law(ModelOptions& o, const physics::MaterialInputs& m, bool quiet = false) {
+  const physics::CalibratedPrefactor& cal = physics::dustagg_calibration();
+  const double x = physics::breaking_range_over_radius(m);
+  StrengthLaw law{cal.C(x), 1.8};
+  o.C_sigma = cal.sigma_C(x);
+  char buf[300];
+  std::snprintf(buf, sizeof buf, "dustagg's static runs (studies/universality): C = %.4f +- %.4f at delta_c/r0 = %.3g, beta = 1.8",
+                law.C, o.C_sigma, x);
+  o.law_source = buf;
+  // (the range as trend.json rounds it, to 4 figures)
+  // Fitted to the presets' materials at several radii: xi_crit, E or nu of their own move C
+  // beyond it (xi_crit alone by up to 20%, studies/universality).
+  const physics::MaterialInputs preset = *physics::material_preset(m.name);
+  if (!quiet && (m.rolling_critical_m != preset.rolling_critical_m || m.youngs_modulus_Pa != preset.youngs_modulus_Pa ||
+                 m.poisson_ratio != preset.poisson_ratio))
+    o.warn("dustagg's calibration of C was fitted to the presets' xi_crit, E and nu (at several radii): with others of "
+           "their own C may differ by up to 20% (studies/universality)");
+  if (!quiet && (x < cal.x_lo * (1 - 1e-3) || x > cal.x_hi * (1 + 1e-3))) {
+    std::snprintf(buf, sizeof buf, "delta_c/r0 = %.3g lies outside %.3g-%.3g, the range dustagg's calibration of C was fitted over: "
+                  "C is an extrapolation", x, cal.x_lo, cal.x_hi);
+    o.warn(buf);
+  }
+  return law;
+}
+
+// quiet: an inversion's starting law, whose material is not the answer's (no range warning).
+StrengthLaw resolve_law(ModelOptions& o, const physics::MaterialInputs& m, bool quiet = false) {
+  const double gamma = m.surface_energy_J_m2, r0 = m.radius_m;
+  if (o.law_name == "dustagg") {
+    if ((o.o_C && o.o_C->count()) || (o.o_P0 && o.o_P0->count()) || !o.fit_table.empty() || o.beta != 1.8)
+      throw InputError("--law dustagg takes C and beta from dustagg's calibration: leave out --C, --p0, --beta and --fit");
+    return dustagg_law(o, m, quiet);
+  }
   if (!o.fit_table.empty()) return law_from_fit(o, gamma, r0);
   StrengthLaw law{o.C, o.beta};
   if (o.o_P0 && o.o_P0->count()) {
@@ -146,12 +182,37 @@ StrengthLaw resolve_law(ModelOptions& o, double gamma, double r0) {
   return law;
 }
 
+// An inversion for an input that C itself depends on (r0 or gamma, through delta_c/r0, with
+// --law dustagg): the fixed point of x -> solve(law(x)), which C's logarithmic dependence
+// reaches in a few steps. set_input puts x into the material.
+template <class Solve, class Set>
+double invert(ModelOptions& o, physics::MaterialInputs m, StrengthLaw& law, Solve solve, Set set_input) {
+  double x = solve(law);
+  if (o.law_name != "dustagg") return x;
+  for (int k = 0; k < 200; ++k) {
+    set_input(m, x);
+    law = dustagg_law(o, m, true);
+    const double next = solve(law);
+    const bool done = std::abs(next - x) <= 1e-14 * std::abs(x);
+    x = next;
+    if (done) break;
+  }
+  set_input(m, x);
+  law = dustagg_law(o, m);  // its source line and the range warning, at the answer
+  return x;
+}
+
 void add_law_options(CLI::App* cmd, ModelOptions& o) {
   o.material.add_to(*cmd);
   o.o_C = cmd->add_option("--C", o.C, "prefactor C of P = C F_c/r0^2 phi^beta")->capture_default_str();
   cmd->add_option("--beta", o.beta, "exponent beta")->capture_default_str();
   o.o_P0 = cmd->add_option("--p0", o.P0, "prefactor P0 [Pa] quoted for ice at 0.1 um (paper's rounded form: 6e5)")->excludes(o.o_C);
   cmd->add_option("--fit", o.fit_table, "take C and beta from a sweep's table.csv");
+  o.o_law = cmd->add_option("--law", o.law_name,
+                            "paper: C = 0.12, beta = 1.8 (Tatsuuma et al. 2019); dustagg: C from dustagg's static runs at the "
+                            "material's delta_c/r0 (0.113-0.131 over ice at 0.1-0.9 um and silicate), with its error")
+                ->check(CLI::IsMember({"paper", "dustagg"}))
+                ->capture_default_str();
   cmd->add_flag("--json", o.json, "print one JSON object (SI)");
 }
 
@@ -194,7 +255,7 @@ void write_phi_table(ModelOptions& o, const StrengthLaw& law, const physics::Mat
 void run_strength(ModelOptions& o) {
   const physics::MaterialInputs m = o.material.resolve();
   const Range phi = parse_range(o.phi, "--phi");
-  const StrengthLaw law = resolve_law(o, m.surface_energy_J_m2, m.radius_m);
+  const StrengthLaw law = resolve_law(o, m);
   o.check_phi(phi.lo, "phi");
   if (phi.is_range()) {
     o.check_phi(phi.hi, "phi");
@@ -206,6 +267,10 @@ void run_strength(ModelOptions& o) {
   nlohmann::ordered_json j{{"tensile_strength_Pa", P}, {"P0_Pa", P0}, {"C", law.C}, {"beta", law.beta},
                            {"r0_m", m.radius_m}, {"gamma_J_m2", m.surface_energy_J_m2}, {"phi", phi.lo},
                            {"F_c_N", physics::pull_off_force(m.surface_energy_J_m2, m.radius_m)}};
+  if (o.law_name == "dustagg") {
+    j["C_sigma"] = o.C_sigma;
+    j["tensile_strength_sigma_Pa"] = P * o.C_sigma / law.C;
+  }
   char buf[256];
   std::snprintf(buf, sizeof buf, "tensile strength %.4g Pa = P0 phi^beta with P0 = %.4g Pa  (r0 = %.4g m, gamma = %.4g J/m^2, phi = %.4g, F_c = %.4g N)",
                 P, P0, m.radius_m, m.surface_energy_J_m2, phi.lo, physics::pull_off_force(m.surface_energy_J_m2, m.radius_m));
@@ -217,27 +282,40 @@ void run_radius(ModelOptions& o) {
   const Range P = parse_range(o.strength, "--strength");
   const double phi = parse_range(o.phi, "--phi").lo;
   o.check_phi(phi, "phi");
-  const StrengthLaw law = resolve_law(o, m.surface_energy_J_m2, m.radius_m);
+  const StrengthLaw law = resolve_law(o, m, true);
   // The radius falls as the strength rises: the low strength gives the large radius.
-  const double r_hi = physics::radius_for_strength(law, m.surface_energy_J_m2, phi, P.lo);
-  const double r_lo = physics::radius_for_strength(law, m.surface_energy_J_m2, phi, P.hi);
+  StrengthLaw law_hi = law, law_lo = law;
+  auto set_radius = [](physics::MaterialInputs& mm, double r) { mm.radius_m = r; };
+  const double r_hi = invert(o, m, law_hi, [&](const StrengthLaw& l) { return physics::radius_for_strength(l, m.surface_energy_J_m2, phi, P.lo); }, set_radius);
+  const double C_sigma_hi = o.C_sigma;
+  const double r_lo = invert(o, m, law_lo, [&](const StrengthLaw& l) { return physics::radius_for_strength(l, m.surface_energy_J_m2, phi, P.hi); }, set_radius);
   nlohmann::ordered_json j{{"radius_m", P.is_range() ? nlohmann::ordered_json{r_lo, r_hi} : nlohmann::ordered_json(r_lo)},
                            {"strength_Pa", P.is_range() ? nlohmann::ordered_json{P.lo, P.hi} : nlohmann::ordered_json(P.lo)},
-                           {"gamma_J_m2", m.surface_energy_J_m2}, {"phi", phi}, {"C", law.C}, {"beta", law.beta}};
-  char buf[256];
+                           {"gamma_J_m2", m.surface_energy_J_m2}, {"phi", phi}, {"C", law_lo.C}, {"beta", law_lo.beta}};
+  char buf[400];
   if (P.is_range())
     std::snprintf(buf, sizeof buf, "monomer radius %.3g - %.3g um for %.4g - %.4g Pa  (gamma = %.4g J/m^2, phi = %.4g)",
                   r_lo * 1e6, r_hi * 1e6, P.lo, P.hi, m.surface_energy_J_m2, phi);
   else
     std::snprintf(buf, sizeof buf, "monomer radius %.4g um for %.4g Pa  (gamma = %.4g J/m^2, phi = %.4g)", r_lo * 1e6, P.lo,
                   m.surface_energy_J_m2, phi);
-  emit(o, j, buf);
+  std::string text = buf;
+  if (o.law_name == "dustagg") {
+    // r ~ C: the calibration's error moves each end by sigma_C/C.
+    j["C"] = P.is_range() ? nlohmann::ordered_json{law_lo.C, law_hi.C} : nlohmann::ordered_json(law_lo.C);
+    j["C_sigma"] = P.is_range() ? nlohmann::ordered_json{o.C_sigma, C_sigma_hi} : nlohmann::ordered_json(o.C_sigma);
+    j["radius_sigma_m"] = P.is_range() ? nlohmann::ordered_json{r_lo * o.C_sigma / law_lo.C, r_hi * C_sigma_hi / law_hi.C}
+                                       : nlohmann::ordered_json(r_lo * o.C_sigma / law_lo.C);
+    std::snprintf(buf, sizeof buf, "; +- %.2g%% from C", 100.0 * o.C_sigma / law_lo.C);
+    text += buf;
+  }
+  emit(o, j, text);
 }
 
 void run_phi(ModelOptions& o) {
   const physics::MaterialInputs m = o.material.resolve();
   const double P = parse_range(o.strength, "--strength").lo;
-  const StrengthLaw law = resolve_law(o, m.surface_energy_J_m2, m.radius_m);
+  const StrengthLaw law = resolve_law(o, m);
   const double phi = physics::filling_factor_for_strength(law, m.surface_energy_J_m2, m.radius_m, P);
   o.check_phi(phi, "the filling factor found");
   nlohmann::ordered_json j{{"phi", phi}, {"strength_Pa", P}, {"r0_m", m.radius_m}, {"gamma_J_m2", m.surface_energy_J_m2},
@@ -252,9 +330,12 @@ void run_gamma(ModelOptions& o) {
   const double P = parse_range(o.strength, "--strength").lo;
   const double phi = parse_range(o.phi, "--phi").lo;
   o.check_phi(phi, "phi");
-  const StrengthLaw law = resolve_law(o, m.surface_energy_J_m2, m.radius_m);
-  const double gamma = physics::surface_energy_for_strength(law, m.radius_m, phi, P);
-  nlohmann::ordered_json j{{"gamma_J_m2", gamma}, {"strength_Pa", P}, {"r0_m", m.radius_m}, {"phi", phi}, {"C", law.C}, {"beta", law.beta}};
+  const StrengthLaw law = resolve_law(o, m, true);
+  StrengthLaw solved = law;
+  const double gamma = invert(o, m, solved, [&](const StrengthLaw& l) { return physics::surface_energy_for_strength(l, m.radius_m, phi, P); },
+                              [](physics::MaterialInputs& mm, double g) { mm.surface_energy_J_m2 = g; });
+  nlohmann::ordered_json j{{"gamma_J_m2", gamma}, {"strength_Pa", P}, {"r0_m", m.radius_m}, {"phi", phi}, {"C", solved.C}, {"beta", solved.beta}};
+  if (o.law_name == "dustagg") j["C_sigma"] = o.C_sigma;
   char buf[256];
   std::snprintf(buf, sizeof buf, "surface energy %.4g J/m^2 for %.4g Pa  (r0 = %.4g m, phi = %.4g)", gamma, P, m.radius_m, phi);
   emit(o, j, buf);

@@ -30,6 +30,23 @@ double surface_energy_for_strength(const StrengthLaw& law, double r0, double phi
   return P * r0 / (law.C * 1.5 * pi * std::pow(phi, law.beta));
 }
 
+double CalibratedPrefactor::C(double x) const { return a + b * std::log10(x); }
+
+double CalibratedPrefactor::sigma_C(double x) const {
+  const double l = std::log10(x);
+  return std::sqrt(var_a + l * l * var_b + 2.0 * l * cov_ab);
+}
+
+const CalibratedPrefactor& dustagg_calibration() {
+  // studies/universality/trend.json (test StrengthModel.TheCalibrationIsTheStudys).
+  static const CalibratedPrefactor c{0.15246, 0.01141, 9.5166e-05, 1.4913e-05, 3.6863e-05, 0.0002287, 0.008422};
+  return c;
+}
+
+double breaking_range_over_radius(const MaterialInputs& m) {
+  return derive_pair_constants(m, m).delta_c / m.radius_m;
+}
+
 double compressive_strength(double gamma, double r0, double xi, double phi, double phi_max) {
   const double E_roll = 6.0 * pi * pi * gamma * r0 * xi;
   return E_roll / (r0 * r0 * r0) * std::pow(1.0 / phi - 1.0 / phi_max, -3.0);

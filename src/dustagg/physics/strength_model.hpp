@@ -8,6 +8,8 @@
 // semi-analytic picture, D the fractal dimension of the BCCA building blocks (1.9 -> 1.82).
 #pragma once
 
+#include "dustagg/physics/material.hpp"
+
 namespace dustagg::physics {
 
 struct StrengthLaw {
@@ -37,6 +39,20 @@ double surface_energy_for_strength(const StrengthLaw& law, double radius_m,
 double compressive_strength(double surface_energy_J_m2, double radius_m,
                             double rolling_critical_m, double filling_factor,
                             double phi_max = 0.33);
+
+// dustagg's own calibration of C (studies/universality, trend.json): static stretches at
+// N = 4096 of ice at r0 = 0.1, 0.3 and 0.9 um and of silicate give C = a + b log10(delta_c/r0)
+// at beta = 1.8, a weak rise with the contacts' breaking range delta_c/r0 (C 0.113-0.131
+// over the 37-fold range fitted). var/cov: the fit's covariance of a and b.
+struct CalibratedPrefactor {
+  double a = 0.0, b = 0.0, var_a = 0.0, var_b = 0.0, cov_ab = 0.0;
+  double x_lo = 0.0, x_hi = 0.0;  // the delta_c/r0 it was fitted over
+  double C(double delta_c_over_r0) const;
+  double sigma_C(double delta_c_over_r0) const;  // the fit's standard error at that x
+};
+const CalibratedPrefactor& dustagg_calibration();
+// delta_c/r0 of two identical monomers of the material.
+double breaking_range_over_radius(const MaterialInputs& m);
 
 // The range of filling factors the paper simulated; outside it the law is an extrapolation.
 inline constexpr double kModelPhiMin = 0.01;
