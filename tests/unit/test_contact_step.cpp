@@ -479,8 +479,8 @@ TEST(ContactStep, EngineWithAndWithoutTheBatchGivesTheSameBits) {
 
 // Unlike monomers in the engine: a BCCA of 512 with log-normal radii (8 bins) and a quarter of
 // silicate among the ice, jostled in a stretching box. The per-lane batch, the one-contact
-// path, the batch of like monomers only, and a neighbour list of every pair within the
-// largest monomers' range write the same bits.
+// path, the batch of like monomers only, a neighbour list of every pair within the largest
+// monomers' range, and 2 or 3 threads write the same bits.
 TEST(ContactStep, UnlikeMonomersWithAndWithoutTheBatchGiveTheSameBits) {
   GenerateConfig g;
   g.n = 512;
@@ -500,6 +500,7 @@ TEST(ContactStep, UnlikeMonomersWithAndWithoutTheBatchGiveTheSameBits) {
     s.other_materials = {sil};
     s.tuning.batch_contact_pass = batch;
     s.tuning.batch_unlike_monomers = unlike;
+    s.tuning.min_particles_per_thread = 1;  // on several threads, each takes part of the pass
     Particles p;
     for (std::size_t i = 0; i < a.x.size(); ++i)
       p.add(a.x[i], v[i], w[i], a.radii_m[i], a.material[i] ? sil.density_kg_m3 : 1000.0, a.material[i]);
@@ -510,6 +511,8 @@ TEST(ContactStep, UnlikeMonomersWithAndWithoutTheBatchGiveTheSameBits) {
     sim.set_length_rate({0.4, 0.0, -0.2});
     return sim;
   };
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
   Simulation per_lane = make(true, true), one_at_a_time = make(false, false), like_only = make(true, false);
   Simulation widest = make(true, true);  // every pair listed within the largest monomers' range
   {
@@ -523,6 +526,14 @@ TEST(ContactStep, UnlikeMonomersWithAndWithoutTheBatchGiveTheSameBits) {
   fixtures::expect_identical(per_lane.capture(), one_at_a_time.capture());
   fixtures::expect_identical(per_lane.capture(), like_only.capture());
   fixtures::expect_identical(per_lane.capture(), widest.capture());
+  // And on 2 and 3 threads against those on one.
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    Simulation many = make(true, true);
+    many.run(600);
+    fixtures::expect_identical(per_lane.capture(), many.capture());
+  }
+  omp_set_num_threads(before);
   EXPECT_TRUE(same_bits(per_lane.ledger().total(), one_at_a_time.ledger().total()));
   EXPECT_GT(per_lane.ledger().sliding, 0.0);
   EXPECT_GT(per_lane.ledger().rolling, 0.0);
