@@ -1,0 +1,172 @@
+"""The which-radius study's analysis: the tensile strength of aggregates of log-normal radii
+against identical monomers of their number-mean radius, and the radius that the law's 1/r0
+would need to give it, beside the candidate radii.
+
+    /usr/bin/python3 studies/which_radius/analyze.py [--out DIR] [--png FILE]
+
+Reads the kept runs (monodisperse/ and lognormal/, runs/*/summary.json) and data/radii.csv
+(the radii of each stretch's starting state: measure_radii.py). The law P = C F_c/r0^2
+phi^beta with F_c = 3 pi gamma r0/2 is P ~ 1/r0 at fixed gamma and phi, so an aggregate
+whose strength is P has the effective radius r_eff = r0 P_mono/P, with P_mono the strength of
+identical monomers of r0 = 0.1 um at the same phi_init (the mean over seeds). Writes
+DIR/which_radius.csv: per relative sd and phi_init, the seeds, the mean and sd of P_max,
+P/P_mono, r_eff with its standard error, and each candidate radius (the number mean <r>, the
+surface-weighted <r^3>/<r^2>, the volume-weighted <r^4>/<r^3>, and twice the harmonic mean
+of the contacts' reduced radii, which is r0 for identical monomers) with r_eff over it; and
+DIR/speed.csv: P_max at phi_init 0.2 against the compression's face speed, per relative sd.
+DIR defaults to this folder."""
+import csv
+import glob
+import math
+import os
+import statistics
+import sys
+import tomllib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
+import dustagg  # noqa: E402
+
+R0_M = 1e-7  # the number-mean radius of every aggregate here, and the monodisperse radius
+CANDIDATES = {  # name -> the radii.csv column, and the factor that makes it a monomer radius
+    "number mean <r>": ("r_number_m", 1.0),
+    "surface-weighted <r^3>/<r^2>": ("r_surface_m", 1.0),
+    "volume-weighted <r^4>/<r^3>": ("r_volume_m", 1.0),
+    "2 x harmonic mean of contacts' R": ("R_contact_harmonic_m", 2.0),
+}
+
+
+def load_runs(sweep, radii):
+    """(relative sd, phi_init, seed) -> (P_max, (compression id, state file)). A run from a
+    shared compression has no [generate] of its own: its sd is its starting state's (radii.csv)."""
+    out = {}
+    for path in sorted(glob.glob(os.path.join(HERE, sweep, "runs", "*", "summary.json"))):
+        run = os.path.dirname(path)
+        s = dustagg.read_run(run).summary
+        src = s["source"]
+        start = (os.path.basename(os.path.dirname(src)), os.path.basename(src))
+        with open(os.path.join(run, "config.toml"), "rb") as fh:
+            gen = tomllib.load(fh).get("generate")
+        if gen is not None:
+            sd = gen.get("radius_relative_sd", 0.0)
+        elif (sweep,) + start in radii:
+            sd = float(radii[(sweep,) + start]["relative_sd"])
+        else:
+            continue  # its starting state has not been measured yet (measure_radii.py)
+        seed = int(os.path.basename(run).rsplit("_s", 1)[1])
+        out[(round(sd, 4), round(s["phi_init"], 4), seed)] = (s["tensile_strength_Pa"], start)
+    return out
+
+
+def analyze(out_dir):
+    with open(os.path.join(HERE, "data", "radii.csv")) as fh:
+        radii = {(r["sweep"], r["compression"], r["state"]): r for r in csv.DictReader(fh)}
+    mono = load_runs("monodisperse", radii)
+    poly = load_runs("lognormal", radii)
+    rows = []
+    for (sd, phi) in sorted({(k[0], k[1]) for k in poly}):
+        ref = [v[0] for k, v in mono.items() if k[1] == phi]
+        if not ref:
+            continue
+        P_mono = statistics.mean(ref)
+        se_mono = statistics.stdev(ref) / math.sqrt(len(ref)) if len(ref) > 1 else 0.0
+        runs = {k: v for k, v in poly.items() if k[0] == sd and k[1] == phi}
+        p = [v[0] for v in runs.values()]
+        P = statistics.mean(p)
+        se = statistics.stdev(p) / math.sqrt(len(p)) if len(p) > 1 else math.nan
+        r_eff = R0_M * P_mono / P
+        # error of a ratio of two means, from both seed scatters
+        r_eff_se = r_eff * math.sqrt((se / P) ** 2 + (se_mono / P_mono) ** 2) if not math.isnan(se) else math.nan
+        row = {"relative_sd": sd, "phi_init": phi, "seeds": len(p), "P_max_mean_Pa": round(P, 1),
+               "P_max_sd_Pa": round(statistics.stdev(p), 1) if len(p) > 1 else "", "P_mono_Pa": round(P_mono, 1),
+               "P_over_P_mono": round(P / P_mono, 3), "r_eff_m": f"{r_eff:.4e}",
+               "r_eff_se_m": f"{r_eff_se:.2e}" if not math.isnan(r_eff_se) else ""}
+        for name, (col, factor) in CANDIDATES.items():
+            vals = [factor * float(radii[("lognormal",) + src][col]) for (_, src) in runs.values() if ("lognormal",) + src in radii]
+            cand = statistics.mean(vals) if vals else math.nan
+            row[f"{name} [m]"] = f"{cand:.4e}"
+            row[f"r_eff / {name}"] = round(r_eff / cand, 3) if vals else ""
+        rows.append(row)
+    if rows:
+        dustagg.write_csv(os.path.join(out_dir, "which_radius.csv"), rows)
+    return rows, mono, poly
+
+
+def speed_table(radii):
+    """P_max at phi_init 0.2 against the compression's face speed (1.0 is the default, the
+    monodisperse and lognormal sweeps' runs; 0.3 and 0.1 the speed sweeps'), per relative sd."""
+    runs = {}  # (sd, speed) -> [P_max]
+    for sweep, speed in (("monodisperse", 1.0), ("lognormal", 1.0)):
+        for (sd, phi, _), (P, _) in load_runs(sweep, radii).items():
+            if math.isclose(phi, 0.2, rel_tol=1e-3):
+                runs.setdefault((sd, speed), []).append(P)
+    for sweep in ("speed_monodisperse", "speed_sd0.2", "speed_sd0.47"):
+        for path in sorted(glob.glob(os.path.join(HERE, sweep, "runs", "*", "summary.json"))):
+            run = os.path.dirname(path)
+            with open(os.path.join(run, "config.toml"), "rb") as fh:
+                cfg = tomllib.load(fh)
+            sd = round(cfg["generate"].get("radius_relative_sd", 0.0), 4)
+            speed = round(cfg["compress"]["speed_factor"], 4)
+            runs.setdefault((sd, speed), []).append(dustagg.read_run(run).summary["tensile_strength_Pa"])
+    rows = []
+    for (sd, speed) in sorted(runs):
+        p = runs[(sd, speed)]
+        rows.append({"relative_sd": sd, "speed_factor": speed, "seeds": len(p), "P_max_mean_Pa": round(statistics.mean(p), 1),
+                     "P_max_se_Pa": round(statistics.stdev(p) / math.sqrt(len(p)), 1) if len(p) > 1 else ""})
+    return rows
+
+
+def plot(rows, png, speeds=()):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (sp, ax) = plt.subplots(1, 2, figsize=(12, 4.3))
+    for k, sd in enumerate(sorted({r["relative_sd"] for r in speeds})):
+        pts = [r for r in speeds if r["relative_sd"] == sd]
+        sp.errorbar([r["speed_factor"] for r in pts], [r["P_max_mean_Pa"] for r in pts],
+                    yerr=[r["P_max_se_Pa"] or 0.0 for r in pts], fmt="o-", color=f"C{k}", capsize=3,
+                    label="identical monomers" if sd == 0 else f"log-normal, relative sd {sd:g}")
+    sp.set_xscale("log")
+    sp.set_xlabel("compression face speed / c_s,eff (1: the default)")
+    sp.set_ylabel(r"$P_{\max}$ at $\phi_{\rm init}$ = 0.2 [Pa]")
+    sp.set_title("Is the compression static? (N = 1024, 3 seeds)", fontsize=10)
+    sp.legend(fontsize=8)
+    markers = ["o", "s", "D", "^"]
+    for k, name in enumerate(CANDIDATES):
+        for row in rows:
+            ratio = row[f"r_eff / {name}"]
+            if ratio == "":
+                continue
+            err = float(row["r_eff_se_m"]) / float(row["r_eff_m"]) * ratio if row["r_eff_se_m"] else 0.0
+            x = row["relative_sd"] + 0.008 * (k - 1.5) + (0.0 if row["phi_init"] < 0.15 else 0.04)
+            ax.errorbar([x], [ratio], yerr=[err], fmt=markers[k], color=f"C{k}", mfc="white" if row["phi_init"] > 0.15 else f"C{k}",
+                        capsize=3, label=f"{name}" if row is rows[0] else None)
+    ax.axhline(1.0, color="k", ls="--", lw=1)
+    ax.set_xlabel("relative standard deviation of the radii (log-normal; phi_init 0.2 drawn 0.04 to the right)")
+    ax.set_ylabel(r"$r_{\rm eff}$ / candidate radius")
+    ax.set_title("Which radius sets the strength? (filled: phi_init 0.1, open: 0.2)", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=150)
+
+
+def main():
+    args = dustagg.analysis_arguments(__doc__, HERE)
+    rows, _, _ = analyze(args.out)
+    with open(os.path.join(HERE, "data", "radii.csv")) as fh:
+        radii = {(r["sweep"], r["compression"], r["state"]): r for r in csv.DictReader(fh)}
+    speeds = speed_table(radii)
+    if speeds:
+        dustagg.write_csv(os.path.join(args.out, "speed.csv"), speeds)
+    for r in speeds:
+        print(f"sd {r['relative_sd']} compression speed {r['speed_factor']}: P_max {r['P_max_mean_Pa']} +- {r['P_max_se_Pa']} Pa ({r['seeds']} seeds)")
+    for r in rows:
+        print(f"sd {r['relative_sd']} phi_init {r['phi_init']}: P/P_mono {r['P_over_P_mono']} ({r['seeds']} seeds), r_eff {r['r_eff_m']} m; "
+              + ", ".join(f"{n.split()[0]} {r[f'r_eff / {n}']}" for n in CANDIDATES))
+    if args.png and rows:
+        plot(rows, args.png, speeds)
+
+
+if __name__ == "__main__":
+    main()
