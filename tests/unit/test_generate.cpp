@@ -115,6 +115,27 @@ TEST(Generate, RadiusDistributionsHaveTheirMoments) {
   }
 }
 
+// A table: each radius is one of the table's (times the scale), drawn as often as its weight
+// says (within 4 standard deviations of the binomial count), reproducibly from the seed; a
+// zero weight is never drawn; the header names every entry.
+TEST(Generate, ARadiusTableIsDrawnByItsWeights) {
+  RadiusDistribution d;
+  d.kind = "table";
+  d.table = {{0.5, 2.0}, {1.0, 5.0}, {1.5, 0.0}, {2.0, 1.0}};
+  const std::size_t n = 8000;
+  const std::vector<double> r = draw_radii(d, kR, n, 3);
+  EXPECT_EQ(r, draw_radii(d, kR, n, 3));
+  EXPECT_NE(r, draw_radii(d, kR, n, 4));
+  const double total = 8.0;
+  for (const auto& [x, w] : d.table) {
+    const double count = static_cast<double>(std::count(r.begin(), r.end(), x * kR));
+    const double p = w / total, expected = p * static_cast<double>(n);
+    EXPECT_NEAR(count, expected, 4.0 * std::sqrt(static_cast<double>(n) * p * (1 - p)) + 1e-9) << x;
+  }
+  for (double x : r) EXPECT_TRUE(x == 0.5 * kR || x == kR || x == 2.0 * kR) << x;
+  EXPECT_EQ(d.describe(), "table 0.5:2 1:5 1.5:0 2:1");
+}
+
 // BCCA and BPCA of unequal monomers: every pair touches at r_i + r_j, none overlaps, the
 // aggregate is connected, and the radii are those given, in some order.
 TEST(Generate, UnequalMonomersTouchAndConnect) {

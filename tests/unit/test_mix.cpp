@@ -141,6 +141,13 @@ TEST(Mix, BadMixesAreRefusedNamingTheKey) {
       {"[mix]\npreset = \"silicate\"\nnumber_fraction = 0.5\n[particles]\nfile = \"agg.xyz\"\n" + tail, "applies to [generate] only"},
       {"[particles]\nfile = \"agg.xyz\"\n" + tail, "needs a [mix] section"},
       {"[mix]\npreset = \"silicate\"\nradious = 1e-7\n[particles]\nfile = \"agg.xyz\"\n" + tail, "did you mean 'radius'"},
+      // (radius tables, here beside the mix's: the same [generate] reader)
+      {"[generate]\nn = 32\nradius_distribution = \"table\"\n" + tail, "needs it"},
+      {"[generate]\nn = 32\nradius_table = [[1.0, 1]]\n" + tail, "radius_table goes with"},
+      {"[generate]\nn = 32\nradius_distribution = \"table\"\nradius_table = [[1.0, 1]]\nradius_relative_sd = 0.2\n" + tail,
+       "does not apply"},
+      {"[generate]\nn = 32\nradius_distribution = \"table\"\nradius_table = [[1.0, 0], [2.0, 0]]\n" + tail, "weight above 0"},
+      {"[generate]\nn = 32\nradius_distribution = \"table\"\nradius_table = [1.0, 2.0]\n" + tail, "pairs"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const fs::path cfg = d / fs::path("c").concat(std::to_string(k)).concat(".toml");

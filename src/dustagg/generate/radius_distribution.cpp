@@ -26,6 +26,14 @@ double standard_normal(RandomGenerator& rng) {
 std::string RadiusDistribution::describe() const {
   if (identical()) return "monodisperse";
   char buf[160];
+  if (kind == "table") {  // every entry, radius/r0:weight
+    std::string out = "table";
+    for (const auto& [x, w] : table) {
+      std::snprintf(buf, sizeof buf, " %.6g:%.6g", x, w);
+      out += buf;
+    }
+    return out;
+  }
   if (kind == "normal")
     std::snprintf(buf, sizeof buf, "normal sd=%.6g min=%.6g bins=%d", relative_sd, min_fraction, bins);
   else
@@ -36,6 +44,25 @@ std::string RadiusDistribution::describe() const {
 std::vector<double> draw_radii(const RadiusDistribution& d, double r_mean, std::size_t n, std::uint64_t seed) {
   if (!(r_mean > 0.0)) throw std::invalid_argument("the mean radius must be positive");
   if (d.identical()) return std::vector<double>(n, r_mean);
+  if (d.kind == "table") {
+    if (d.table.empty() || d.table.size() > 256) throw std::invalid_argument("a radius table holds 1 to 256 entries");
+    std::vector<double> cumulative;
+    double total = 0.0;
+    for (const auto& [x, w] : d.table) {
+      if (!(x > 0.0) || !(w >= 0.0)) throw std::invalid_argument("a radius table's radii must be positive and its weights non-negative");
+      cumulative.push_back(total += w);
+    }
+    if (!(total > 0.0)) throw std::invalid_argument("a radius table's weights must not all be zero");
+    RandomGenerator rng(seed, RandomStream::Radii);
+    std::vector<double> r(n);
+    for (double& x : r) {
+      const double u = rng.uniform() * total;
+      const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
+      const std::size_t k = std::min(static_cast<std::size_t>(it - cumulative.begin()), d.table.size() - 1);
+      x = r_mean * d.table[k].first;
+    }
+    return r;
+  }
   if (!(d.relative_sd > 0.0)) throw std::invalid_argument("a size distribution needs relative_sd > 0");
   if (d.bins < 1 || d.bins > 256) throw std::invalid_argument("radius bins must lie in [1, 256]");
   RandomGenerator rng(seed, RandomStream::Radii);
@@ -51,7 +78,7 @@ std::vector<double> draw_radii(const RadiusDistribution& d, double r_mean, std::
       while (x < d.min_fraction * r_mean);
     }
   } else {
-    throw std::invalid_argument("unknown radius distribution '" + d.kind + "' (monodisperse, lognormal, normal)");
+    throw std::invalid_argument("unknown radius distribution '" + d.kind + "' (monodisperse, lognormal, normal, table)");
   }
   // Bins of equal width in ln r; each radius becomes its bin's mean.
   const auto [lo_it, hi_it] = std::minmax_element(r.begin(), r.end());

@@ -97,6 +97,35 @@ class TableReader {
     return out;
   }
 
+  // An array of [radius, weight] pairs: radii in the key's range, weights >= 0, not all 0.
+  std::vector<std::pair<double, double>> radius_table(const std::string& key) {
+    const ConfigKey& spec = config_key(name_, key);
+    std::vector<std::pair<double, double>> out;
+    if (!has(key)) return out;
+    const toml::node& n = *t_->get(key);
+    const toml::array* a = n.as_array();
+    const std::string form = "must be an array of [radius / r0, number weight] pairs, e.g. [[0.5, 1], [1.0, 3], [2.0, 1]]";
+    if (!a || a->empty() || a->size() > 256) throw error(n, key, form + ", 1 to 256 of them");
+    double total = 0.0;
+    for (const auto& e : *a) {
+      const toml::array* pair = e.as_array();
+      if (!pair || pair->size() != 2) throw error(n, key, form);
+      double v[2];
+      for (int k = 0; k < 2; ++k) {
+        const toml::node& x = *pair->get(static_cast<std::size_t>(k));
+        if (auto d = x.value_exact<double>()) v[k] = *d;
+        else if (auto i = x.value_exact<int64_t>()) v[k] = static_cast<double>(*i);
+        else throw error(n, key, form);
+      }
+      if (!(v[0] > spec.lo && v[0] <= spec.hi) || !(v[1] >= 0.0) || !std::isfinite(v[1]))
+        throw error(n, key, "holds radii in (0, 1000] r0 and weights >= 0");
+      total += v[1];
+      out.emplace_back(v[0], v[1]);
+    }
+    if (!(total > 0.0)) throw error(n, key, "needs a weight above 0");
+    return out;
+  }
+
   Vec3 vec3(const std::string& key, const Vec3& fallback) {
     const ConfigKey& spec = config_key(name_, key);
     if (!has(key)) return fallback;
@@ -254,12 +283,19 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     g.radii.relative_sd = gen.number("radius_relative_sd", 0.0);
     g.radii.min_fraction = gen.number("radius_min_fraction", 0.2);
     g.radii.bins = static_cast<int>(gen.integer("radius_bins", 32));
-    const bool with_distribution = !g.radii.identical();
+    g.radii.table = gen.radius_table("radius_table");
+    const bool table = g.radii.kind == "table";
+    if (table != gen.has("radius_table"))
+      throw InputError(src + ": [generate] radius_table goes with radius_distribution = \"table\", and \"table\" needs it");
+    if (table)
+      for (const char* key : {"radius_relative_sd", "radius_min_fraction", "radius_bins"})
+        if (gen.has(key)) throw InputError(src + ": [generate] " + key + " does not apply to radius_distribution = \"table\"");
+    const bool with_distribution = !g.radii.identical() && !table;
     if (with_distribution && !gen.has("radius_relative_sd"))
       throw InputError(src + ": [generate] radius_distribution = \"" + g.radii.kind +
                        "\" needs radius_relative_sd (its standard deviation over its mean, > 0)");
     for (const char* key : {"radius_relative_sd", "radius_min_fraction", "radius_bins"})
-      if (!with_distribution && gen.has(key))
+      if (!with_distribution && !table && gen.has(key))
         throw InputError(src + ": [generate] " + key + " needs radius_distribution = \"lognormal\" or \"normal\"");
     if (gen.has("radius_min_fraction") && g.radii.kind != "normal")
       throw InputError(src + ": [generate] radius_min_fraction is the truncation of radius_distribution = \"normal\"");
@@ -275,7 +311,9 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
         g.mix_number_fraction = w >= 1.0 ? 1.0 : (w / m1) / (w / m1 + (1.0 - w) / m0);
       }
       g.mix_radius_m = c.mix->radius_m;
-      if (!g.radii.identical() && g.radii.bins > 128)
+      if (table && g.radii.table.size() > 128)
+        throw gen.error_at("radius_table", "holds at most 128 radii in a mix (each material takes them at its own radius; 256 species in all)");
+      if (!g.radii.identical() && !table && g.radii.bins > 128)
         throw gen.error_at("radius_bins", "is at most 128 in a mix (each material's radii take their own bins; 256 species in all)");
     }
     gen.reject_unknown();
@@ -416,7 +454,11 @@ std::string to_toml(const RunConfig& c) {
     // Identical monomers write nothing more, so that their resolved configs (a run's
     // identity) stay what they were before size distributions existed.
     const RadiusDistribution& d = c.generate->radii;
-    if (!d.identical()) {
+    if (d.kind == "table") {
+      o << "radius_distribution = \"table\"\nradius_table = [";
+      for (std::size_t k = 0; k < d.table.size(); ++k) o << (k ? ", " : "") << "[" << d.table[k].first << ", " << d.table[k].second << "]";
+      o << "]\n";
+    } else if (!d.identical()) {
       o << "radius_distribution = \"" << d.kind << "\"\nradius_relative_sd = " << d.relative_sd << "\n";
       if (d.kind == "normal") o << "radius_min_fraction = " << d.min_fraction << "\n";
       o << "radius_bins = " << d.bins << "\n";

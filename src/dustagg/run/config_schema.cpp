@@ -64,9 +64,12 @@ const std::vector<ConfigKey> kSchema = {
      "ballistic cluster-cluster (N a power of two) or particle-cluster aggregation"},
     {"generate", "n", T::Integer, "required", 1, 16777216, false, "", "", "number of monomers N"},
     {"generate", "seed", T::Integer, "1", 0, kMaxSeed, false, "", "", "seed of the aggregate's random stream"},
-    {"generate", "radius_distribution", T::String, "\"monodisperse\"", 0, 0, false, "", "monodisperse|lognormal|normal",
+    {"generate", "radius_distribution", T::String, "\"monodisperse\"", 0, 0, false, "", "monodisperse|lognormal|normal|table",
      "monomers of the material's radius r0, or radii drawn with number mean r0: log-normal, or normal truncated "
-     "below at radius_min_fraction r0 (generate/radius_distribution.hpp)"},
+     "below at radius_min_fraction r0, or from radius_table (generate/radius_distribution.hpp)"},
+    {"generate", "radius_table", T::RadiusTable, "required with \"table\"", 0, 1e3, true, "r0", "",
+     "a measured size distribution: [[radius, weight], ...], each radius in units of r0 and drawn with probability "
+     "proportional to its number weight (at most 256 radii, e.g. a histogram's bin centres and counts)"},
     {"generate", "radius_relative_sd", T::Number, "required with a distribution", 0, 3.0, true, "", "",
      "the distribution's standard deviation over its mean (Gundlach et al. 2018's ice: 1.11/2.38 = 0.47)"},
     {"generate", "radius_min_fraction", T::Number, "normal: 0.2", 0, 1.0, true, "r0", "", "normal: the smallest radius"},
@@ -160,6 +163,7 @@ const char* type_name(T t) {
     case T::Bool: return "true or false";
     case T::FillingFactors: return "array of numbers";
     case T::Vec3: return "array of 3 numbers";
+    case T::RadiusTable: return "array of [radius, weight] pairs";
   }
   return "";
 }

@@ -11,7 +11,7 @@
 namespace dustagg {
 
 struct ConfigKey {
-  enum class Type { Number, Integer, String, Bool, FillingFactors, Vec3 };
+  enum class Type { Number, Integer, String, Bool, FillingFactors, Vec3, RadiusTable };
   const char* section;       // "" for a top-level key
   const char* key;
   Type type;
