@@ -4,12 +4,13 @@ would need to give it, beside the candidate radii.
 
     /usr/bin/python3 studies/which_radius/analyze.py [--out DIR] [--png FILE]
 
-Reads the kept runs (monodisperse/ and lognormal/, runs/*/summary.json) and data/radii.csv
+Reads the kept runs (monodisperse/ and lognormal/ at N = 1024, the *_n4096/ ones at 4096;
+runs/*/summary.json) and data/radii.csv
 (the radii of each stretch's starting state: measure_radii.py). The law P = C F_c/r0^2
 phi^beta with F_c = 3 pi gamma r0/2 is P ~ 1/r0 at fixed gamma and phi, so an aggregate
 whose strength is P has the effective radius r_eff = r0 P_mono/P, with P_mono the strength of
 identical monomers of r0 = 0.1 um at the same phi_init (the mean over seeds). Writes
-DIR/which_radius.csv: per relative sd and phi_init, the seeds, the mean and sd of P_max,
+DIR/which_radius.csv: per N, relative sd and phi_init, the seeds, the mean and sd of P_max,
 P/P_mono, r_eff with its standard error, and each candidate radius (the number mean <r>, the
 surface-weighted <r^3>/<r^2>, the volume-weighted <r^4>/<r^3>, and twice the harmonic mean
 of the contacts' reduced radii, which is r0 for identical monomers) with r_eff over it; and
@@ -28,6 +29,8 @@ sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
 import dustagg  # noqa: E402
 
 R0_M = 1e-7  # the number-mean radius of every aggregate here, and the monodisperse radius
+# (N, the identical monomers' sweep, the log-normal one)
+SWEEPS_BY_N = ((1024, "monodisperse", "lognormal"), (4096, "monodisperse_n4096", "lognormal_n4096"))
 CANDIDATES = {  # name -> the radii.csv column, and the factor that makes it a monomer radius
     "number mean <r>": ("r_number_m", 1.0),
     "surface-weighted <r^3>/<r^2>": ("r_surface_m", 1.0),
@@ -61,35 +64,41 @@ def load_runs(sweep, radii):
 def analyze(out_dir):
     with open(os.path.join(HERE, "data", "radii.csv")) as fh:
         radii = {(r["sweep"], r["compression"], r["state"]): r for r in csv.DictReader(fh)}
-    mono = load_runs("monodisperse", radii)
-    poly = load_runs("lognormal", radii)
     rows = []
-    for (sd, phi) in sorted({(k[0], k[1]) for k in poly}):
-        ref = [v[0] for k, v in mono.items() if k[1] == phi]
-        if not ref:
-            continue
-        P_mono = statistics.mean(ref)
-        se_mono = statistics.stdev(ref) / math.sqrt(len(ref)) if len(ref) > 1 else 0.0
-        runs = {k: v for k, v in poly.items() if k[0] == sd and k[1] == phi}
-        p = [v[0] for v in runs.values()]
-        P = statistics.mean(p)
-        se = statistics.stdev(p) / math.sqrt(len(p)) if len(p) > 1 else math.nan
-        r_eff = R0_M * P_mono / P
-        # error of a ratio of two means, from both seed scatters
-        r_eff_se = r_eff * math.sqrt((se / P) ** 2 + (se_mono / P_mono) ** 2) if not math.isnan(se) else math.nan
-        row = {"relative_sd": sd, "phi_init": phi, "seeds": len(p), "P_max_mean_Pa": round(P, 1),
-               "P_max_sd_Pa": round(statistics.stdev(p), 1) if len(p) > 1 else "", "P_mono_Pa": round(P_mono, 1),
-               "P_over_P_mono": round(P / P_mono, 3), "r_eff_m": f"{r_eff:.4e}",
-               "r_eff_se_m": f"{r_eff_se:.2e}" if not math.isnan(r_eff_se) else ""}
-        for name, (col, factor) in CANDIDATES.items():
-            vals = [factor * float(radii[("lognormal",) + src][col]) for (_, src) in runs.values() if ("lognormal",) + src in radii]
-            cand = statistics.mean(vals) if vals else math.nan
-            row[f"{name} [m]"] = f"{cand:.4e}"
-            row[f"r_eff / {name}"] = round(r_eff / cand, 3) if vals else ""
-        rows.append(row)
+    for n_monomers, mono_sweep, poly_sweep in SWEEPS_BY_N:
+        mono = load_runs(mono_sweep, radii)
+        poly = load_runs(poly_sweep, radii)
+        for (sd, phi) in sorted({(k[0], k[1]) for k in poly}):
+            ref = [v[0] for k, v in mono.items() if k[1] == phi]
+            if not ref:
+                continue
+            rows.append(compare(n_monomers, sd, phi, ref, {k: v for k, v in poly.items() if k[0] == sd and k[1] == phi},
+                                radii, poly_sweep))
     if rows:
         dustagg.write_csv(os.path.join(out_dir, "which_radius.csv"), rows)
-    return rows, mono, poly
+    return rows
+
+
+def compare(n_monomers, sd, phi, ref, runs, radii, poly_sweep):
+    """One row of which_radius.csv: the polydisperse runs against identical monomers."""
+    P_mono = statistics.mean(ref)
+    se_mono = statistics.stdev(ref) / math.sqrt(len(ref)) if len(ref) > 1 else 0.0
+    p = [v[0] for v in runs.values()]
+    P = statistics.mean(p)
+    se = statistics.stdev(p) / math.sqrt(len(p)) if len(p) > 1 else math.nan
+    r_eff = R0_M * P_mono / P
+    # error of a ratio of two means, from both seed scatters
+    r_eff_se = r_eff * math.sqrt((se / P) ** 2 + (se_mono / P_mono) ** 2) if not math.isnan(se) else math.nan
+    row = {"N": n_monomers, "relative_sd": sd, "phi_init": phi, "seeds": len(p), "P_max_mean_Pa": round(P, 1),
+           "P_max_sd_Pa": round(statistics.stdev(p), 1) if len(p) > 1 else "", "P_mono_Pa": round(P_mono, 1),
+           "P_over_P_mono": round(P / P_mono, 3), "r_eff_m": f"{r_eff:.4e}",
+           "r_eff_se_m": f"{r_eff_se:.2e}" if not math.isnan(r_eff_se) else ""}
+    for name, (col, factor) in CANDIDATES.items():
+        vals = [factor * float(radii[(poly_sweep,) + src][col]) for (_, src) in runs.values() if (poly_sweep,) + src in radii]
+        cand = statistics.mean(vals) if vals else math.nan
+        row[f"{name} [m]"] = f"{cand:.4e}"
+        row[f"r_eff / {name}"] = round(r_eff / cand, 3) if vals else ""
+    return row
 
 
 def speed_table(radii):
@@ -139,11 +148,11 @@ def plot(rows, png, speeds=()):
             if ratio == "":
                 continue
             err = float(row["r_eff_se_m"]) / float(row["r_eff_m"]) * ratio if row["r_eff_se_m"] else 0.0
-            x = row["relative_sd"] + 0.008 * (k - 1.5) + (0.0 if row["phi_init"] < 0.15 else 0.04)
+            x = row["relative_sd"] + 0.008 * (k - 1.5) + (0.0 if row["phi_init"] < 0.15 else 0.04) + (0.08 if row["N"] > 1024 else 0.0)
             ax.errorbar([x], [ratio], yerr=[err], fmt=markers[k], color=f"C{k}", mfc="white" if row["phi_init"] > 0.15 else f"C{k}",
                         capsize=3, label=f"{name}" if row is rows[0] else None)
     ax.axhline(1.0, color="k", ls="--", lw=1)
-    ax.set_xlabel("relative standard deviation of the radii (log-normal; phi_init 0.2 drawn 0.04 to the right)")
+    ax.set_xlabel("relative sd of the radii (log-normal; phi_init 0.2 drawn 0.04 right, N = 4096 0.08)")
     ax.set_ylabel(r"$r_{\rm eff}$ / candidate radius")
     ax.set_title("Which radius sets the strength? (filled: phi_init 0.1, open: 0.2)", fontsize=10)
     ax.legend(fontsize=8)
@@ -153,7 +162,7 @@ def plot(rows, png, speeds=()):
 
 def main():
     args = dustagg.analysis_arguments(__doc__, HERE)
-    rows, _, _ = analyze(args.out)
+    rows = analyze(args.out)
     with open(os.path.join(HERE, "data", "radii.csv")) as fh:
         radii = {(r["sweep"], r["compression"], r["state"]): r for r in csv.DictReader(fh)}
     speeds = speed_table(radii)
@@ -162,7 +171,7 @@ def main():
     for r in speeds:
         print(f"sd {r['relative_sd']} compression speed {r['speed_factor']}: P_max {r['P_max_mean_Pa']} +- {r['P_max_se_Pa']} Pa ({r['seeds']} seeds)")
     for r in rows:
-        print(f"sd {r['relative_sd']} phi_init {r['phi_init']}: P/P_mono {r['P_over_P_mono']} ({r['seeds']} seeds), r_eff {r['r_eff_m']} m; "
+        print(f"N {r['N']} sd {r['relative_sd']} phi_init {r['phi_init']}: P/P_mono {r['P_over_P_mono']} ({r['seeds']} seeds), r_eff {r['r_eff_m']} m; "
               + ", ".join(f"{n.split()[0]} {r[f'r_eff / {n}']}" for n in CANDIDATES))
     if args.png and rows:
         plot(rows, args.png, speeds)
