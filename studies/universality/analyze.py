@@ -157,7 +157,6 @@ def analyze(out_dir):
             fh.write("\n")
 
     # The variants against silicate itself: the same seed and phi_init, both at f = 0.1.
-    ref = load(CASES["silicate"][0], laws.SILICATE)  # noqa: F841 (kept for the figure's reader)
     ref_f01 = {}
     for path in glob.glob(os.path.join(STUDIES, CASES["silicate"][0], "runs", "*", "summary.json")):
         s = dustagg.read_run(os.path.dirname(path)).summary

@@ -61,9 +61,13 @@ def load_runs(sweep, radii):
     return out
 
 
-def analyze(out_dir):
+def read_radii():
+    """data/radii.csv by (sweep, compression, state file)."""
     with open(os.path.join(HERE, "data", "radii.csv")) as fh:
-        radii = {(r["sweep"], r["compression"], r["state"]): r for r in csv.DictReader(fh)}
+        return {(r["sweep"], r["compression"], r["state"]): r for r in csv.DictReader(fh)}
+
+
+def analyze(out_dir, radii):
     rows = []
     for n_monomers, mono_sweep, poly_sweep in SWEEPS_BY_N:
         mono = load_runs(mono_sweep, radii)
@@ -162,9 +166,8 @@ def plot(rows, png, speeds=()):
 
 def main():
     args = dustagg.analysis_arguments(__doc__, HERE)
-    rows = analyze(args.out)
-    with open(os.path.join(HERE, "data", "radii.csv")) as fh:
-        radii = {(r["sweep"], r["compression"], r["state"]): r for r in csv.DictReader(fh)}
+    radii = read_radii()
+    rows = analyze(args.out, radii)
     speeds = speed_table(radii)
     if speeds:
         dustagg.write_csv(os.path.join(args.out, "speed.csv"), speeds)

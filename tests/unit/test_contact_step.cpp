@@ -330,7 +330,8 @@ TEST(ContactStep, ThePerLaneBatchEqualsTheOneContactStepBitForBit) {
     int slip_of[BondedBatch::kCapacity], m = 0;
     for (int l = 0; l < n; ++l)
       if (batch.needs_scalar[l] == 2.0) {
-        slips.copy_lane_inputs(m, batch, l);
+        slips.copy_lane_geometry(m, batch, l);
+        slips.copy_lane_constants(m, batch, l);
         slips.set_state(m, c[l].s);  // from the state before the step, as the engine does
         slip_of[l] = m++;
       }

@@ -269,14 +269,8 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
   int m = 0;
   for (int l = 0; l < n; ++l) {
     if (batch.needs_scalar[l] != 2.0) continue;
-    if (per_lane) {
-      slips.copy_lane_inputs(m, batch, l);
-    } else {
-      slips.rx[m] = batch.rx[l]; slips.ry[m] = batch.ry[l]; slips.rz[m] = batch.rz[l];
-      slips.vx[m] = batch.vx[l]; slips.vy[m] = batch.vy[l]; slips.vz[m] = batch.vz[l];
-      slips.w1x[m] = batch.w1x[l]; slips.w1y[m] = batch.w1y[l]; slips.w1z[m] = batch.w1z[l];
-      slips.w2x[m] = batch.w2x[l]; slips.w2y[m] = batch.w2y[l]; slips.w2z[m] = batch.w2z[l];
-    }
+    slips.copy_lane_geometry(m, batch, l);
+    if (per_lane) slips.copy_lane_constants(m, batch, l);
     slips.set_state(m, contacts_.state(k_first + static_cast<std::size_t>(l)));
     slip_lane_of[l] = m++;
   }

@@ -96,13 +96,16 @@ struct BondedBatch {
     pc.xi_s_crit = c_xi_s_crit[l]; pc.xi_r_crit = c_xi_r_crit[l]; pc.phi_t_crit = c_phi_t_crit[l];
     return pc;
   }
-  // Copies lane l of `from` (geometry, spins, radii, constants) into lane m, its state apart.
-  void copy_lane_inputs(int m, const BondedBatch& from, int l) {
+  // Copies lane l of `from` into lane m, its state apart: the geometry and spins (radii
+  // included), and for the per-lane batch also the constants.
+  void copy_lane_geometry(int m, const BondedBatch& from, int l) {
     rx[m] = from.rx[l]; ry[m] = from.ry[l]; rz[m] = from.rz[l];
     vx[m] = from.vx[l]; vy[m] = from.vy[l]; vz[m] = from.vz[l];
     w1x[m] = from.w1x[l]; w1y[m] = from.w1y[l]; w1z[m] = from.w1z[l];
     w2x[m] = from.w2x[l]; w2y[m] = from.w2y[l]; w2z[m] = from.w2z[l];
     r1[m] = from.r1[l]; r2[m] = from.r2[l];
+  }
+  void copy_lane_constants(int m, const BondedBatch& from, int l) {
     c_R[m] = from.c_R[l]; c_delta_c[m] = from.c_delta_c[l]; c_F_c[m] = from.c_F_c[l];
     c_k_s[m] = from.c_k_s[l]; c_k_r[m] = from.c_k_r[l]; c_k_t[m] = from.c_k_t[l];
     c_xi_s_crit[m] = from.c_xi_s_crit[l]; c_xi_r_crit[m] = from.c_xi_r_crit[l]; c_phi_t_crit[m] = from.c_phi_t_crit[l];

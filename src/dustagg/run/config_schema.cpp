@@ -12,7 +12,25 @@ constexpr double kHuge = 1e300;
 constexpr double kMaxSteps = 1125899906842624.0;  // 2^50
 constexpr double kMaxSeed = 9223372036854775807.0; // 2^63 - 1
 
-const std::vector<ConfigKey> kSchema = {
+// The six inputs of a material, which [material] and [mix] both take (their ranges stated once).
+std::vector<ConfigKey> material_inputs(const char* section) {
+  return {
+      {section, "radius", T::Number, "preset's", 0, 1.0, true, "m", "", "monomer radius r0"},
+      {section, "density", T::Number, "preset's", 0, 1e5, true, "kg/m^3", "", "material density rho0"},
+      {section, "surface_energy", T::Number, "preset's", 0, 100, true, "J/m^2", "", "surface energy gamma"},
+      {section, "poisson_ratio", T::Number, "preset's", -0.999, 0.499, false, "", "", "Poisson's ratio nu"},
+      {section, "youngs_modulus", T::Number, "preset's", 0, 1e13, true, "Pa", "", "Young's modulus E"},
+      {section, "rolling_critical", T::Number, "preset's", 0, 1e-3, true, "m", "", "critical rolling displacement xi_crit"},
+  };
+}
+
+std::vector<ConfigKey> joined(std::initializer_list<std::vector<ConfigKey>> parts) {
+  std::vector<ConfigKey> out;
+  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+  return out;
+}
+
+const std::vector<ConfigKey> kSchema = joined({{
     // section, key, type, default, lo, hi, lo_open, unit, choices, doc
     {"", "protocol", T::String, "\"converged\"", 0, 0, false, "", "converged|paper-2019",
      "the defaults of [compress] and [stretch]: \"converged\", every choice measured to give the static, "
@@ -22,12 +40,7 @@ const std::vector<ConfigKey> kSchema = {
     {"material", "preset", T::String, "\"ice\"", 0, 0, false, "", "ice|silicate",
      "Table 1 of Tatsuuma et al. 2019: ice (r0 0.1 um, rho0 1000 kg/m^3, gamma 0.1 J/m^2, nu 0.25, E 7 GPa, "
      "xi_crit 8 A) or silicate (0.6 um, 2650, 0.02, 0.17, 54 GPa, 20 A); the keys below override single inputs"},
-    {"material", "radius", T::Number, "preset's", 0, 1.0, true, "m", "", "monomer radius r0"},
-    {"material", "density", T::Number, "preset's", 0, 1e5, true, "kg/m^3", "", "material density rho0"},
-    {"material", "surface_energy", T::Number, "preset's", 0, 100, true, "J/m^2", "", "surface energy gamma"},
-    {"material", "poisson_ratio", T::Number, "preset's", -0.999, 0.499, false, "", "", "Poisson's ratio nu"},
-    {"material", "youngs_modulus", T::Number, "preset's", 0, 1e13, true, "Pa", "", "Young's modulus E"},
-    {"material", "rolling_critical", T::Number, "preset's", 0, 1e-3, true, "m", "", "critical rolling displacement xi_crit"},
+}, material_inputs("material"), {
     {"material", "twisting_modulus", T::String, "\"reduced\"", 0, 0, false, "", "reduced|sliding",
      "shear modulus of the twisting spring k_t = 16/3 G a0^3: the reduced G1 G2/(G1 + G2) (Wada et al. 2007) "
      "or the sliding G*, a factor 1/(2 - nu) smaller"},
@@ -36,12 +49,7 @@ const std::vector<ConfigKey> kSchema = {
      "a second material, mixed into the aggregate: material 1 (the [material] section's is material 0); the keys "
      "below override its single inputs as in [material]. Each pair takes its constants from its two monomers "
      "(docs/physics.md, \"Unequal monomers\")"},
-    {"mix", "radius", T::Number, "preset's", 0, 1.0, true, "m", "", "monomer radius of the second material"},
-    {"mix", "density", T::Number, "preset's", 0, 1e5, true, "kg/m^3", "", "its density"},
-    {"mix", "surface_energy", T::Number, "preset's", 0, 100, true, "J/m^2", "", "its surface energy"},
-    {"mix", "poisson_ratio", T::Number, "preset's", -0.999, 0.499, false, "", "", "its Poisson's ratio"},
-    {"mix", "youngs_modulus", T::Number, "preset's", 0, 1e13, true, "Pa", "", "its Young's modulus"},
-    {"mix", "rolling_critical", T::Number, "preset's", 0, 1e-3, true, "m", "", "its critical rolling displacement"},
+}, material_inputs("mix"), {
     {"mix", "number_fraction", T::Number, "with [generate]: this or mass_fraction", 0, 1.0, true, "", "",
      "with [generate]: the fraction of the monomers of the second material (rounded to whole monomers, chosen at "
      "random from the seed); with [particles] file, the file's material column says which monomer is which"},
@@ -150,7 +158,7 @@ const std::vector<ConfigKey> kSchema = {
     {"output", "trajectory_contacts", T::Bool, "true", 0, 0, false, "", "",
      "each frame also holds the contact network: pairs, overlaps, normal forces, tangential displacements, "
      "which contacts slip"},
-};
+}});
 
 const std::vector<std::string> kSections = {"", "material", "mix", "particles", "generate", "integrator",
                                             "compress", "stretch",   "dynamics", "output"};
