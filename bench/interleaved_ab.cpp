@@ -10,7 +10,9 @@
 //
 // VARIANT (A against B): "none" (the same settings twice: the method's own bias), "threads"
 // (1 thread against 2), "scaling" (below), "balance" (2 threads, the even split against the
-// balancer's), "region" (2 threads, two parallel regions a step against one), "batch"
+// balancer's), "region" (2 threads, two parallel regions a step against one), "halo" (2
+// threads, other threads' monomers read in place and the shared ones gathered by an even
+// split, against the halo copy and the owners' gather), "batch"
 // (batch_contact_pass off against on), "prefetch" (the second monomers' prefetch never
 // against always; the other variants use the default). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
@@ -27,8 +29,11 @@
 // moment: on a virtual machine it can vary from about 1.5 to 2.0 within minutes, and so does
 // what two threads can give. Prints the medians of the
 // per-round ratios: two threads over one, the machine's two-core ratio, and their quotient,
-// the share of the machine's two cores that two threads turn into speed.
+// the share of the machine's two cores that two threads turn into speed. Every run on two
+// threads also prints how long a cache line takes between the two threads and back, before
+// and after: what decides how much the lines the threads share cost.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -52,6 +57,8 @@ struct Variant {
   std::size_t prefetch_from = EngineTuning{}.prefetch_second_monomers_from;  // the default
   bool balance = EngineTuning{}.balance_threads;
   bool one_region = EngineTuning{}.one_region_per_step;
+  bool halo = EngineTuning{}.halo_copy;
+  bool owner_gathers = EngineTuning{}.owner_gathers;
 };
 
 // The threads' split each copy's balanced turns ended with: its next balanced turn goes on
@@ -75,7 +82,7 @@ Simulation load(int n, const SimulationSettings& s) {
 
 double seconds_for(Simulation& sim, int copy, int steps, const Variant& v) {
   omp_set_num_threads(v.threads);
-  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region);
+  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region, v.halo, v.owner_gathers);
   sim.set_thread_shares(v.balance ? balanced_split[copy] : std::vector<double>{});
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
@@ -128,9 +135,42 @@ int check_same_trajectory(const Simulation (&sims)[2]) {
   return 0;
 }
 
+// The time for a cache line to go from one thread of a team of two to the other and back
+// [ns] (the median of 20 rounds of 2000 exchanges through one atomic): what every line the two
+// threads share costs. A virtual machine's two vCPUs may sit on one die (about 0.1 us here)
+// or on two (0.3-0.5 us), and can move between the two within minutes.
+double line_round_trip_ns() {
+  alignas(64) static std::atomic<int> turn{0};
+  std::vector<double> rounds;
+  for (int r = 0; r < 20; ++r) {
+    constexpr int kExchanges = 2000;
+    turn.store(0);
+    double seconds = 0.0;
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_num_threads() == 2) {
+        const int me = omp_get_thread_num();
+#pragma omp barrier
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int e = 0; e < kExchanges; ++e) {
+          const int mine = 2 * e + me;  // thread 0 moves on even turns, thread 1 on odd ones
+          while (turn.load(std::memory_order_acquire) != mine) {
+          }
+          turn.store(mine + 1, std::memory_order_release);
+        }
+        if (me == 0) seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+    }
+    rounds.push_back(seconds / kExchanges * 1e9);
+  }
+  std::sort(rounds.begin(), rounds.end());
+  return rounds[rounds.size() / 2];
+}
+
 // The "scaling" rounds (top of the file). Every copy steps 3 turns a round, so both stay on
 // the same trajectory.
 int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Variant& one, const Variant& two) {
+  const double round_trip_before = line_round_trip_ns();
   std::vector<double> threads_ratio, machine_ratio, share;
   double total_one = 0.0, total_two = 0.0, total_both = 0.0;
   for (int r = 0; r < rounds; ++r) {
@@ -157,6 +197,8 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
               quantile(machine_ratio, 0.5), quantile(machine_ratio, 0.25), quantile(machine_ratio, 0.75));
   std::printf("share of the machine's two cores that two threads give: %.3f (quartiles %.3f-%.3f)\n", quantile(share, 0.5),
               quantile(share, 0.25), quantile(share, 0.75));
+  std::printf("a cache line between the two threads and back: %.0f ns before, %.0f ns after\n", round_trip_before,
+              line_round_trip_ns());
   return check_same_trajectory(sims);
 }
 
@@ -164,7 +206,7 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|halo|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -188,11 +230,14 @@ int main(int argc, char** argv) {
     a.threads = b.threads = 2;
     a.one_region = false;
     b.one_region = true;
+  } else if (variant == "halo") {
+    a.threads = b.threads = 2;
+    a.halo = a.owner_gathers = false;
   } else if (variant == "prefetch") {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, halo, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::aggregate_settings();
@@ -206,6 +251,8 @@ int main(int argc, char** argv) {
 
   if (scaling) return report_scaling(sims, n, turns, steps, a, b);
 
+  const bool two_threads = a.threads == 2 || b.threads == 2;
+  const double round_trip_before = two_threads ? line_round_trip_ns() : 0.0;
   std::vector<double> ratio[2];  // speed B / speed A per pair of turns, by which copy ran A
   double total_a = 0.0, total_b = 0.0;
   for (int t = 0; t < turns; ++t) {
@@ -233,5 +280,8 @@ int main(int argc, char** argv) {
   std::printf("speed B / A: %.3f (geometric mean of the two copies' medians, %.3f and %.3f; quartiles of all "
               "pairs %.3f-%.3f), total times %.3f\n",
               std::sqrt(m0 * m1), m0, m1, quantile(all, 0.25), quantile(all, 0.75), total_a / total_b);
+  if (two_threads)
+    std::printf("a cache line between the two threads and back: %.0f ns before, %.0f ns after\n", round_trip_before,
+                line_round_trip_ns());
   return check_same_trajectory(sims);
 }

@@ -102,7 +102,7 @@ TEST(State, ResultsDoNotDependOnTheThreadCount) {
 // How the threads split the pairs never changes a result: splits imposed in turn every few
 // steps, from even to all on one thread, give the one-thread run's bits; and the balancer,
 // whose split follows the clock, does too, with the step's parts in one parallel region (the
-// default) and in two.
+// default) and in two, and with the other threads' monomers read in place, not from the halo.
 TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
   const int before = omp_get_max_threads();
   auto make = [](bool balance) { return fixtures::stretched_cluster(1100, 23, balance); };
@@ -127,6 +127,12 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
     separate.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from,
                                         true, false);
     separate.run(400);
+    // Other threads' monomers read in place rather than from the halo, and the shared
+    // monomers gathered by an even split rather than by their owners.
+    Simulation in_place = make(true);
+    in_place.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from,
+                                        true, true, false, false);
+    in_place.run(400);
     // A thread left without pairs gets work back from the balancer.
     Simulation recovering = make(true);
     recovering.set_thread_shares(splits[1]);  // the first thread has none
@@ -135,7 +141,7 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
     EXPECT_FALSE(balanced.thread_shares().empty()) << "the balancer never moved the split on " << threads << " threads";
     ASSERT_EQ(recovering.thread_shares().size(), static_cast<std::size_t>(threads));
     EXPECT_GT(recovering.thread_shares()[0], 0.1) << threads;
-    for (const Simulation* s : {&many, &balanced, &separate}) {
+    for (const Simulation* s : {&many, &balanced, &separate, &in_place}) {
       expect_identical(one.capture(), s->capture());
       EXPECT_TRUE(same_bits(one.elastic_energy(), s->elastic_energy())) << threads;
       EXPECT_TRUE(same_bits(one.stress()[0], s->stress()[0])) << threads;

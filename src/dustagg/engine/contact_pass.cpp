@@ -156,6 +156,14 @@ void Simulation::assign_owners(int threads) {
       shared_particles_.push_back(static_cast<std::uint32_t>(i));
       shared_index_[i] = ++count;
     }
+  // Each thread's shared particles: shared_particles_[shared_of_thread_[t], shared_of_thread_[t + 1]).
+  shared_of_thread_.assign(static_cast<std::size_t>(threads) + 1, 0);
+  for (int t = 0; t <= threads; ++t) {
+    const std::uint32_t first = static_cast<std::uint32_t>(std::min(owned_blocks_[static_cast<std::size_t>(t)] * kParticleBlock, n));
+    shared_of_thread_[static_cast<std::size_t>(t)] = static_cast<std::size_t>(
+        std::lower_bound(shared_particles_.begin(), shared_particles_.end(), first) - shared_particles_.begin());
+  }
+  halo_.resize(shared_particles_.size());
   // For phase 2, each shared particle's pairs in pair order (a CSR over shared_particles_),
   // and slots for the pairs' forces. One thread shares nothing and needs neither.
   shared_pairs_start_.assign(shared_particles_.size() + 1, 0);
@@ -222,7 +230,7 @@ double Simulation::boundary_power_of(const Vec3& f, const std::array<int, 3>& sh
 }
 
 void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
-                            physics::BondedBatch& slips, int* slip_lane_of) {
+                            physics::BondedBatch& slips, int* slip_lane_of, std::uint32_t remote_from) {
   const auto& pairs = neighbors_.pairs();
   const int n = static_cast<int>(k_last - k_first);
   // One species: one set of pair constants and equal radii for every lane (set once, in
@@ -243,13 +251,15 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
     batch.in_contact[l] = bonded ? 1.0 : 0.0;
     if (!bonded) continue;
     const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+    // A second monomer of another thread's is read from its copy in the halo (the same values).
+    const HaloEntry* h = j >= remote_from ? &halo_[shared_index_[j] - 1] : nullptr;
     // The batch takes the minimum image and the image velocity as evaluate_pair() does.
-    const Vec3 dx = p_.x[i] - p_.x[j];
-    const Vec3 dv = p_.v[i] - p_.v[j];
+    const Vec3 dx = p_.x[i] - (h ? h->x : p_.x[j]);
+    const Vec3 dv = p_.v[i] - (h ? h->v : p_.v[j]);
     batch.rx[l] = dx.x; batch.ry[l] = dx.y; batch.rz[l] = dx.z;
     batch.vx[l] = dv.x; batch.vy[l] = dv.y; batch.vz[l] = dv.z;
     const Vec3& w1 = p_.omega[i];
-    const Vec3& w2 = p_.omega[j];
+    const Vec3& w2 = h ? h->omega : p_.omega[j];
     batch.w1x[l] = w1.x; batch.w1y[l] = w1.y; batch.w1z[l] = w1.z;
     batch.w2x[l] = w2.x; batch.w2y[l] = w2.y; batch.w2z[l] = w2.z;
     if (per_lane) {  // unlike monomers: the lane's radii and its pair's constants
@@ -319,7 +329,9 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
   // scatter.
   const std::size_t nblocks = block_begin_.size() - 1;
   block_sums_.resize(nblocks);
-  return PassPlan{threads, balance, timed, time_threads, any_shared, use_batch, initial, forces_zeroed, dt_drift, kick_dt};
+  const bool use_halo = any_shared && settings_.tuning.halo_copy;
+  const bool owner_gathers = any_shared && settings_.tuning.owner_gathers;
+  return PassPlan{threads, balance, timed, time_threads, any_shared, use_batch, use_halo, owner_gathers, initial, forces_zeroed, dt_drift, kick_dt};
 }
 
 // Phase 1 for the blocks that thread t owns (whichever team member runs it).
@@ -327,7 +339,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   const auto& pairs = neighbors_.pairs();
   const int threads = plan.threads;
   const bool balance = plan.balance, time_threads = plan.time_threads, forces_zeroed = plan.forces_zeroed;
-  const bool any_shared = plan.any_shared, use_batch = plan.use_batch, initial = plan.initial;
+  const bool any_shared = plan.any_shared, use_batch = plan.use_batch, initial = plan.initial, use_halo = plan.use_halo;
   const double dt_drift = plan.dt_drift, kick_dt = plan.kick_dt;
   const double t_start = balance || time_threads ? omp_get_wtime() : 0.0;
   const std::size_t b_first = owned_blocks_[static_cast<std::size_t>(t)];
@@ -352,6 +364,8 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   // such a lambda free of side effects and drops the call.)
   const std::size_t k_thread_end = block_begin_[b_last];
   const bool prefetch = p_.size() >= settings_.tuning.prefetch_second_monomers_from;
+  // Second monomers from here on belong to later threads: the batch reads them from the halo.
+  const std::uint32_t remote_from = any_shared && use_halo ? static_cast<std::uint32_t>(i_last) : UINT32_MAX;
   for (std::size_t b = b_first; b < b_last; ++b) {
     BlockSums sums{};
     const std::size_t k_end = block_begin_[b + 1];
@@ -359,9 +373,9 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     // (step_batch), then every pair of the chunk is summed in pair order as before.
     for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
       const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
-      if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
+      if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of, remote_from);
       for (std::size_t k = k_chunk; k < k_chunk_end; ++k) {
-        if (prefetch && k + kPrefetchAhead < k_thread_end) {
+        if (prefetch && k + kPrefetchAhead < k_thread_end && pairs[k + kPrefetchAhead].j < remote_from) {
           const std::uint32_t j_ahead = pairs[k + kPrefetchAhead].j;
           for (const Vec3* a : {&p_.x[j_ahead], &p_.v[j_ahead], &p_.omega[j_ahead]}) __builtin_prefetch(a, 0, 2);
           for (const Vec3* a : {&p_.force[j_ahead], &p_.torque[j_ahead]}) __builtin_prefetch(a, 1, 2);
@@ -467,10 +481,19 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
 // pairs in pair order, which is again the one-thread order, then gets its half kick.
 // Member `member` of a team of `team` threads takes its share of the shared particles.
 void Simulation::gather_shared(const PassPlan& plan, int member, int team) {
-  const double kick_dt = plan.kick_dt;
+  if (plan.owner_gathers) {
+    for (int t = member; t < plan.threads; t += team)
+      gather_shared_range(plan, shared_of_thread_[static_cast<std::size_t>(t)], shared_of_thread_[static_cast<std::size_t>(t) + 1]);
+    return;
+  }
   const std::size_t n_shared = shared_particles_.size();
-  const std::size_t s_first = n_shared * static_cast<std::size_t>(member) / static_cast<std::size_t>(team);
-  const std::size_t s_last = n_shared * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(team);
+  gather_shared_range(plan, n_shared * static_cast<std::size_t>(member) / static_cast<std::size_t>(team),
+                      n_shared * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(team));
+}
+
+// The gather and the half kick of shared_particles_[s_first, s_last).
+void Simulation::gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last) {
+  const double kick_dt = plan.kick_dt;
   for (std::size_t s = s_first; s < s_last; ++s) {
     const std::size_t i = shared_particles_[s];
     Vec3 f, t;
@@ -533,11 +556,24 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   }
 }
 
+// The halo entries of the shared particles that thread t owns: their positions, velocities
+// and spins as the drift left them, which no thread changes before phase 2.
+void Simulation::fill_halo_of(int t) {
+  for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < shared_of_thread_[static_cast<std::size_t>(t) + 1]; ++s) {
+    const std::uint32_t i = shared_particles_[s];
+    halo_[s] = {p_.x[i], p_.v[i], p_.omega[i]};
+  }
+}
+
 // Phases 1 and 2 for member `member` of a team of `team` threads, inside a parallel region:
 // phase 1 for the blocks of the threads this member stands for, then, after a barrier (phase
 // 2 reads the slots every thread wrote), its share of the shared particles. Member 0 reads the
 // clock as phase 2 starts, into t_gather.
-void Simulation::pass_in_team(const PassPlan& plan, int member, int team, double& t_gather) {
+void Simulation::pass_in_team(const PassPlan& plan, int member, int team, double& t_gather, bool halo_filled) {
+  if (plan.use_halo && !halo_filled) {
+    for (int t = member; t < plan.threads; t += team) fill_halo_of(t);
+#pragma omp barrier
+  }
   for (int t = member; t < plan.threads; t += team) pass_blocks_of(plan, t);
   if (!plan.any_shared) return;
 #pragma omp barrier

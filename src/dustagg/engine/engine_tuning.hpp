@@ -41,6 +41,12 @@ struct EngineTuning {
   // region's start and end cost more than a barrier (bench/sync_costs.cpp). A step that
   // rebuilds the neighbour list leaves the region after the drift.
   bool one_region_per_step = true;
+  // On several threads, the batches read another thread's monomers from a copy (the halo)
+  // that their own thread writes after the drift, not from the particle arrays. Off: in place.
+  bool halo_copy = true;
+  // On several threads, each thread gathers the forces of its own shared monomers (phase 2),
+  // whose data it writes next in the drift. Off: the shared monomers split evenly by count.
+  bool owner_gathers = true;
   // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
   // from registers rather than from per-monomer arrays. Off: always the arrays. For tests.
   bool uniform_monomer_drift = true;

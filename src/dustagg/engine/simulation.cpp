@@ -333,8 +333,11 @@ void Simulation::step() {
     }
     if (one_region) {
       // Every thread needs the whole step's checks before the pass: each leaves its own,
-      // and after the barrier each reads them all, so that all decide alike.
+      // and after the barrier each reads them all, so that all decide alike. Its halo
+      // entries go before the same barrier (unused if the pass does not follow).
       const int me = static_cast<int>(t), team = static_cast<int>(nt);
+      const bool halo_now = plan.use_halo && team == plan.threads;  // each fills what it drifted
+      if (halo_now) fill_halo_of(me);
       drift_parts_[static_cast<std::size_t>(me)] = {bad, max_disp2};
 #pragma omp barrier
       int any_bad = 0;
@@ -346,7 +349,7 @@ void Simulation::step() {
       const bool pass_now = !any_bad && !neighbors_.exceeds_skin(largest, box_);
       if (pass_now) {
         if (me == 0) t_pass = omp_get_wtime();
-        pass_in_team(plan, me, team, t_gather);
+        pass_in_team(plan, me, team, t_gather, halo_now);
       }
       if (me == 0) passed = pass_now;
     }

@@ -79,15 +79,19 @@ class Simulation {
   }
 
   // Switches the options that never change a result (the SIMD batch, the prefetch, the
-  // thread balancer, one region a step), so that they can be timed against each other on one state
-  // (bench/interleaved_ab.cpp).
+  // thread balancer, one region a step, the halo, the owners' gather), so that they can be
+  // timed against each other on one state (bench/interleaved_ab.cpp).
   void set_result_neutral_options(bool batch_contact_pass, std::size_t prefetch_second_monomers_from,
                                   bool balance_threads = EngineTuning{}.balance_threads,
-                                  bool one_region_per_step = EngineTuning{}.one_region_per_step) {
+                                  bool one_region_per_step = EngineTuning{}.one_region_per_step,
+                                  bool halo_copy = EngineTuning{}.halo_copy,
+                                  bool owner_gathers = EngineTuning{}.owner_gathers) {
     settings_.tuning.batch_contact_pass = batch_contact_pass;
     settings_.tuning.prefetch_second_monomers_from = prefetch_second_monomers_from;
     settings_.tuning.balance_threads = balance_threads;
     settings_.tuning.one_region_per_step = one_region_per_step;
+    settings_.tuning.halo_copy = halo_copy;
+    settings_.tuning.owner_gathers = owner_gathers;
   }
 
   // Sets dL/dt per axis [m/s]; each face then moves at half of it.
@@ -166,13 +170,17 @@ class Simulation {
   struct PassPlan {
     int threads = 1;
     bool balance = false, timed = false, time_threads = false, any_shared = false, use_batch = false;
+    bool use_halo = false, owner_gathers = false;
     bool initial = false, forces_zeroed = false;
     double dt_drift = 0.0, kick_dt = 0.0;
   };
   PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
   void pass_blocks_of(const PassPlan& plan, int t);
   void gather_shared(const PassPlan& plan, int member, int team);
-  void pass_in_team(const PassPlan& plan, int member, int team, double& t_gather);  // phases 1 and 2 in a region
+  void gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last);
+  void fill_halo_of(int t);
+  // Phases 1 and 2 in a region (and first the halo, unless the caller filled it before a barrier).
+  void pass_in_team(const PassPlan& plan, int member, int team, double& t_gather, bool halo_filled = false);
   void end_pass(const PassPlan& plan, double timed_from, double t_gather, double t_end);
 
   Particles p_;
@@ -242,7 +250,7 @@ class Simulation {
   // Contacts whose one event is a rolling slip go into `slips` (slip_lane_of[lane] is their
   // lane there) and are stepped through it together.
   void step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
-                  physics::BondedBatch& slips, int* slip_lane_of);
+                  physics::BondedBatch& slips, int* slip_lane_of, std::uint32_t remote_from);
   double boundary_power_of(const Vec3& force_on_1, const std::array<int, 3>& shift) const;
   std::vector<physics::BondedBatch> batches_;  // two per thread: the common path, the rolling slips
   struct PairWork {  // a pair's force slot, for the gather of phase 2 (several threads)
@@ -279,6 +287,17 @@ class Simulation {
   std::vector<std::uint8_t> shared_;
   std::vector<std::uint32_t> shared_particles_;
   std::vector<std::uint32_t> shared_index_;  // a shared particle's place in shared_particles_, plus one
+  std::vector<std::size_t> shared_of_thread_;  // thread t's shared particles begin at shared_particles_[shared_of_thread_[t]]
+  // The halo: a copy of each shared particle's position, velocity and spin (in the order of
+  // shared_particles_), written by its own thread after the drift, from which the other
+  // threads' batches read it. Read in place, a shared particle's data share cache lines with
+  // its neighbours along the curve, which its own thread writes in the same pass (their
+  // closing kicks) and in the next drift: every such line crossed between the cores, at
+  // 0.2-0.5 us each on a virtual machine whose vCPUs sit on different dies.
+  struct HaloEntry {
+    Vec3 x, v, omega;
+  };
+  std::vector<HaloEntry> halo_;
 };
 
 }  // namespace dustagg
