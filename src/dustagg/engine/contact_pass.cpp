@@ -20,7 +20,7 @@ using physics::PairGeometry;
 // One pair: rotate the pointers of a bonded pair over the drift, break, clamp, form, and
 // evaluate its forces. Returns true when the pair contributes forces; `out.lost` is always set.
 // Always inlined into the pass, for the same reason as step_bonded_contact.
-[[gnu::always_inline]] inline bool Simulation::evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out) {
+[[gnu::noinline]] bool Simulation::evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out) {
   out.lost = {};
   const NeighborPair& pr = neighbors_.pairs()[k];
   const std::uint32_t i = pr.i, j = pr.j;
@@ -357,6 +357,9 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
       batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
   int slip_lane_of[physics::BondedBatch::kCapacity];
+  // Where each lane of a chunk takes its part from, and what the one-contact path found.
+  LaneSource source[physics::BondedBatch::kCapacity];
+  PairOutcome outcome[physics::BondedBatch::kCapacity];
   // The second monomer of a pair lies anywhere ahead along the Morton curve, and its data
   // (read by the gather, then written by the scatter) are mostly out of L2 by then for
   // N >~ 10^4: each pair fetches them into L2 for the pair one chunk ahead, so that the
@@ -374,7 +377,35 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
       const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
       if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of, remote_from);
-      for (std::size_t k = k_chunk; k < k_chunk_end; ++k) {
+      // First the pairs the batches did not finish, one at a time (their own states only);
+      // then every pair of the chunk adds its part in pair order, in a loop without calls,
+      // so that the sums stay in registers (a call clobbers every vector register).
+      const int lanes = static_cast<int>(k_chunk_end - k_chunk);
+      for (int lane = 0; lane < lanes; ++lane) {
+        const std::size_t k = k_chunk + static_cast<std::size_t>(lane);
+        if (use_batch && batch.needs_scalar[lane] == 0.0) {
+          source[lane] = LaneSource::kBatch;
+          continue;
+        }
+        if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
+          contacts_.set_state(k, slips.state(slip_lane_of[lane]));
+          source[lane] = LaneSource::kSlips;
+          continue;
+        }
+        // Most of the rest are pairs apart that stay apart (evaluate_pair's first test,
+        // without the call; they add nothing).
+        const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+        if (!initial && !contacts_.bonded(k)) {
+          const double reach = p_.radius[i] + p_.radius[j];
+          if (norm2(box_.minimum_image(p_.x[i] - p_.x[j]).dr) > reach * reach) {
+            source[lane] = LaneSource::kApart;
+            continue;
+          }
+        }
+        source[lane] = evaluate_pair(k, dt_drift, initial, outcome[lane]) ? LaneSource::kOneActive : LaneSource::kOneLossesOnly;
+      }
+      for (int lane = 0; lane < lanes; ++lane) {
+        const std::size_t k = k_chunk + static_cast<std::size_t>(lane);
         if (prefetch && k + kPrefetchAhead < k_thread_end && pairs[k + kPrefetchAhead].j < remote_from) {
           const std::uint32_t j_ahead = pairs[k + kPrefetchAhead].j;
           for (const Vec3* a : {&p_.x[j_ahead], &p_.v[j_ahead], &p_.omega[j_ahead]}) __builtin_prefetch(a, 0, 2);
@@ -428,32 +459,37 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         auto batch_shift = [&](int l) {
           return std::array<int, 3>{static_cast<int>(batch.sx[l]), static_cast<int>(batch.sy[l]), static_cast<int>(batch.sz[l])};
         };
-        // Lanes of pairs apart are marked 1, and go through evaluate_pair (which forms contacts).
-        const int lane = static_cast<int>(k - k_chunk);
-        if (use_batch && batch.needs_scalar[lane] == 0.0) {
-          take_lane(batch, lane, batch_shift(lane));
-          continue;
+        switch (source[lane]) {
+          case LaneSource::kBatch:
+            take_lane(batch, lane, batch_shift(lane));
+            break;
+          case LaneSource::kSlips: {
+            const int m = slip_lane_of[lane];
+            sums.lost.rolling += slips.loss_rolling[m];
+            take_lane(slips, m, batch_shift(lane));
+            break;
+          }
+          case LaneSource::kApart:
+            if (slot) work_[k].active = 0;
+            break;
+          case LaneSource::kOneActive:
+          case LaneSource::kOneLossesOnly: {
+            const PairOutcome& o = outcome[lane];
+            sums.lost.normal += o.lost.normal;
+            sums.lost.normal_breaking += o.lost.normal_breaking;
+            sums.lost.contacts_formed += o.lost.contacts_formed;
+            sums.lost.contacts_broken += o.lost.contacts_broken;
+            sums.lost.sliding += o.lost.sliding;
+            sums.lost.rolling += o.lost.rolling;
+            sums.lost.twisting += o.lost.twisting;
+            const bool active = source[lane] == LaneSource::kOneActive;
+            if (slot) work_[k].active = active;
+            if (active)
+              add_active(o.r12, o.forces.force_on_1, o.forces.torque_on_1, o.forces.torque_on_2, o.forces.energy,
+                         o.lost.damping, o.boundary_power);
+            break;
+          }
         }
-        if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
-          const int m = slip_lane_of[lane];
-          sums.lost.rolling += slips.loss_rolling[m];
-          contacts_.set_state(k, slips.state(m));
-          take_lane(slips, m, batch_shift(lane));
-          continue;
-        }
-        PairOutcome o;
-        const bool active = evaluate_pair(k, dt_drift, initial, o);
-        sums.lost.normal += o.lost.normal;
-        sums.lost.normal_breaking += o.lost.normal_breaking;
-        sums.lost.contacts_formed += o.lost.contacts_formed;
-        sums.lost.contacts_broken += o.lost.contacts_broken;
-        sums.lost.sliding += o.lost.sliding;
-        sums.lost.rolling += o.lost.rolling;
-        sums.lost.twisting += o.lost.twisting;
-        if (slot) work_[k].active = active;
-        if (!active) continue;
-        add_active(o.r12, o.forces.force_on_1, o.forces.torque_on_1, o.forces.torque_on_2, o.forces.energy, o.lost.damping,
-                   o.boundary_power);
       }
     }
     block_sums_[b] = sums;

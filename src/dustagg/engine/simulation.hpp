@@ -244,6 +244,9 @@ class Simulation {
     double boundary_power = 0.0;  // F_on_1 . (k o dL/dt) of a pair across the boundary [W]
   };
   bool evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out);
+  // Where a pair of a chunk takes its part of the sums from: a batch's lane, the rolling-slip
+  // batch's, nothing (apart), or evaluate_pair with forces or with losses only.
+  enum class LaneSource : std::uint8_t { kBatch, kSlips, kApart, kOneActive, kOneLossesOnly };
   // The batch path: the pairs of [k_first, k_last) go into `batch`, pair k in lane k - k_first
   // (a contact where the pair is bonded), and are stepped together, their states in the
   // table in place; the batch takes the minimum image (its lanes' shifts sx, sy, sz).
