@@ -164,6 +164,15 @@ void Simulation::assign_owners(int threads) {
         std::lower_bound(shared_particles_.begin(), shared_particles_.end(), first) - shared_particles_.begin());
   }
   halo_.resize(shared_particles_.size());
+  // Each thread's pairs with a slot, in pair order (for the prefetches of the pass).
+  slot_pairs_.clear();
+  slot_pairs_of_thread_.assign(static_cast<std::size_t>(threads) + 1, 0);
+  for (int t = 0; t < threads; ++t) {
+    for (std::size_t k = block_begin_[owned_blocks_[static_cast<std::size_t>(t)]];
+         k < block_begin_[owned_blocks_[static_cast<std::size_t>(t) + 1]]; ++k)
+      if (shared_[pairs[k].i] || shared_[pairs[k].j]) slot_pairs_.push_back(static_cast<std::uint32_t>(k));
+    slot_pairs_of_thread_[static_cast<std::size_t>(t) + 1] = slot_pairs_.size();
+  }
   // For phase 2, each shared particle's pairs in pair order (a CSR over shared_particles_),
   // and slots for the pairs' forces. One thread shares nothing and needs neither.
   shared_pairs_start_.assign(shared_particles_.size() + 1, 0);
@@ -369,6 +378,8 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   const bool prefetch = p_.size() >= settings_.tuning.prefetch_second_monomers_from;
   // Second monomers from here on belong to later threads: the batch reads them from the halo.
   const std::uint32_t remote_from = any_shared && use_halo ? static_cast<std::uint32_t>(i_last) : UINT32_MAX;
+  std::size_t slot_cursor = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t)] : 0;
+  const std::size_t slot_end = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t) + 1] : 0;
   for (std::size_t b = b_first; b < b_last; ++b) {
     BlockSums sums{};
     const std::size_t k_end = block_begin_[b + 1];
@@ -376,6 +387,16 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     // (step_batch), then every pair of the chunk is summed in pair order as before.
     for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
       const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
+      // The next chunk's lines that another core wrote last: its slots (read by their
+      // particle's thread in the last gather) and the halo entries its batch will read. Asked
+      // for a chunk ahead, their round trip between the cores overlaps this chunk's work.
+      for (const std::size_t ahead_end = k_chunk_end + physics::BondedBatch::kCapacity;
+           slot_cursor < slot_end && slot_pairs_[slot_cursor] < ahead_end; ++slot_cursor) {
+        const std::uint32_t k_ahead = slot_pairs_[slot_cursor];
+        __builtin_prefetch(&work_[k_ahead], 1, 3);
+        const std::uint32_t j_ahead = pairs[k_ahead].j;
+        if (j_ahead >= remote_from) __builtin_prefetch(&halo_[shared_index_[j_ahead] - 1], 0, 3);
+      }
       if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of, remote_from);
       // First the pairs the batches did not finish, one at a time (their own states only);
       // then every pair of the chunk adds its part in pair order, in a loop without calls,
@@ -530,7 +551,11 @@ void Simulation::gather_shared(const PassPlan& plan, int member, int team) {
 // The gather and the half kick of shared_particles_[s_first, s_last).
 void Simulation::gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last) {
   const double kick_dt = plan.kick_dt;
+  constexpr std::size_t kAhead = 4;  // the slots of the particle kAhead on, which another core may have written
   for (std::size_t s = s_first; s < s_last; ++s) {
+    if (s + kAhead < s_last)
+      for (std::uint32_t e = shared_pairs_start_[s + kAhead]; e < shared_pairs_start_[s + kAhead + 1]; ++e)
+        __builtin_prefetch(&work_[shared_pairs_[e].pair], 0, 3);
     const std::size_t i = shared_particles_[s];
     Vec3 f, t;
     for (std::uint32_t e = shared_pairs_start_[s]; e < shared_pairs_start_[s + 1]; ++e) {
@@ -594,8 +619,15 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
 
 // The halo entries of the shared particles that thread t owns: their positions, velocities
 // and spins as the drift left them, which no thread changes before phase 2.
+void Simulation::prefetch_halo_of(int t) const {
+  const char* first = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t)]);
+  const char* last = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t) + 1]);
+  for (const char* a = first; a < last; a += 64) __builtin_prefetch(a, 1, 3);
+}
+
 void Simulation::fill_halo_of(int t) {
-  for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < shared_of_thread_[static_cast<std::size_t>(t) + 1]; ++s) {
+  const std::size_t s_last = shared_of_thread_[static_cast<std::size_t>(t) + 1];
+  for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < s_last; ++s) {
     const std::uint32_t i = shared_particles_[s];
     halo_[s] = {p_.x[i], p_.v[i], p_.omega[i]};
   }

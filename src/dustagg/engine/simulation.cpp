@@ -312,6 +312,9 @@ void Simulation::step() {
     const std::int64_t i_last = std::min<std::int64_t>(static_cast<std::int64_t>(b_last * kParticleBlock), n);
     // The kicks and the drift of this thread's monomers in one vectorised loop, which also
     // marks the few that crossed a face or moved by over half a box since the list's build.
+    // This thread's halo lines, which another core read in the last pass: asked for now, to
+    // write, so that their round trip overlaps the drift rather than holding up the fill.
+    if (one_region && plan.use_halo && nt == plan.threads) prefetch_halo_of(static_cast<int>(t));
     const UniformMonomer same = uniform_ ? UniformMonomer{inv_mass_[0], inv_inertia_[0], p_.radius[0]} : UniformMonomer{};
     auto drift = uniform_ ? kick_and_drift<true> : kick_and_drift<false>;
     bad |= drift(i_first, i_last, half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(), inv_inertia_.data(), same,

@@ -179,6 +179,7 @@ class Simulation {
   void gather_shared(const PassPlan& plan, int member, int team);
   void gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last);
   void fill_halo_of(int t);
+  void prefetch_halo_of(int t) const;  // asks for thread t's halo lines, to write, ahead of its fill
   // Phases 1 and 2 in a region (and first the halo, unless the caller filled it before a barrier).
   void pass_in_team(const PassPlan& plan, int member, int team, double& t_gather, bool halo_filled = false);
   void end_pass(const PassPlan& plan, double timed_from, double t_gather, double t_end);
@@ -301,6 +302,10 @@ class Simulation {
     Vec3 x, v, omega;
   };
   std::vector<HaloEntry> halo_;
+  // The pairs with a slot, thread by thread in pair order: thread t's are
+  // slot_pairs_[slot_pairs_of_thread_[t], slot_pairs_of_thread_[t + 1]).
+  std::vector<std::uint32_t> slot_pairs_;
+  std::vector<std::size_t> slot_pairs_of_thread_;
 };
 
 }  // namespace dustagg
