@@ -172,6 +172,44 @@ TEST(Cli, GenerateWritesAReproducibleAnnotatedFile) {
   EXPECT_EQ(run_cli("generate bpca -n 100 --seed 2 -o " + (d / "p.xyz").string(), d).code, 0);
 }
 
+// A two-material aggregate from the CLI: by number the drawn monomers are draw_mix's for the
+// seed, by mass the fraction turns into the number that carries it; the file names each
+// monomer's material and species, and runs with [mix]. An existing file is kept unless
+// --overwrite; a mix without its share is refused.
+TEST(Cli, GenerateWritesAMixByNumberOrMassFractionAndKeepsAnExistingFile) {
+  const fs::path d = fresh_dir("generate_mix");
+  const std::string mix = "generate bcca -n 256 --seed 5 --mix silicate --mix-radius 1e-7 ";
+  ASSERT_EQ(run_cli(mix + "--mix-number-fraction 0.25 -o " + (d / "n.xyz").string(), d).code, 0);
+  const dustagg::ParticleFile by_number = dustagg::read_extxyz((d / "n.xyz").string());
+  EXPECT_EQ(by_number.material, dustagg::draw_mix(256, 0.25, 5));
+  EXPECT_EQ(std::count(by_number.material.begin(), by_number.material.end(), std::uint8_t{1}), 64);
+  const std::string text = slurp(d / "n.xyz");
+  EXPECT_NE(text.find("material:I:1"), std::string::npos);
+  EXPECT_NE(text.find("mix_number_fraction=0.25"), std::string::npos);
+  EXPECT_NE(text.find("\nSi "), std::string::npos);
+  EXPECT_NE(text.find("\nO "), std::string::npos);
+  // By mass: w = 0.5 of equal radii, densities 1000 and 2650 kg/m^3: n1/N = 1000/3650.
+  ASSERT_EQ(run_cli(mix + "--mix-mass-fraction 0.5 -o " + (d / "m.xyz").string(), d).code, 0);
+  const dustagg::ParticleFile by_mass = dustagg::read_extxyz((d / "m.xyz").string());
+  EXPECT_EQ(std::count(by_mass.material.begin(), by_mass.material.end(), std::uint8_t{1}), std::lround(256 * 1000.0 / 3650.0));
+  // The file is kept unless --overwrite.
+  const Result again = run_cli(mix + "--mix-number-fraction 0.5 -o " + (d / "n.xyz").string(), d);
+  EXPECT_NE(again.code, 0);
+  EXPECT_NE(again.err.find("exists (--overwrite replaces it)"), std::string::npos) << again.err;
+  EXPECT_EQ(slurp(d / "n.xyz"), text);
+  ASSERT_EQ(run_cli(mix + "--mix-number-fraction 0.5 --overwrite -o " + (d / "n.xyz").string(), d).code, 0);
+  EXPECT_NE(slurp(d / "n.xyz"), text);
+  const Result no_share = run_cli("generate bcca -n 16 --mix silicate -o " + (d / "x.xyz").string(), d);
+  EXPECT_NE(no_share.code, 0);
+  EXPECT_NE(no_share.err.find("--mix-number-fraction"), std::string::npos) << no_share.err;
+  EXPECT_FALSE(fs::exists(d / "x.xyz"));
+  // The file runs as a mix.
+  write(d / "run.toml", "[mix]\npreset = \"silicate\"\nradius = 1e-7\n[particles]\nfile = \"m.xyz\"\n[dynamics]\nsteps = 50\n");
+  const Result ran = run_cli("run " + (d / "run.toml").string() + " -o " + (d / "out").string(), d);
+  ASSERT_EQ(ran.code, 0) << ran.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "out" / "summary.json"))["mix"]["material"], "silicate");
+}
+
 TEST(Cli, NumericalFaultStopsWithTheLastGoodState) {
   const fs::path d = fresh_dir("fault");
   // A monomer thrown at 2 km/s: at the largest allowed time step it moves 1.2 radii a step,

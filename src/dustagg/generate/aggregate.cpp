@@ -214,6 +214,10 @@ Aggregate generate_bpca(const std::vector<double>& radii, std::uint64_t seed) {
   return {std::move(cluster.x), mean_of(radii), std::move(cluster.r), "bpca", seed};
 }
 
+double mix_number_fraction_of_mass(double w, double m0_kg, double m1_kg) {
+  return w >= 1.0 ? 1.0 : (w / m1_kg) / (w / m1_kg + (1.0 - w) / m0_kg);
+}
+
 std::vector<std::uint8_t> draw_mix(std::size_t n, double fraction, std::uint64_t seed) {
   if (!(fraction >= 0.0 && fraction <= 1.0)) throw std::invalid_argument("a mix's number fraction lies in [0, 1]");
   const auto n1 = static_cast<std::size_t>(std::llround(fraction * static_cast<double>(n)));

@@ -55,6 +55,9 @@ Aggregate generate_bpca(const std::vector<double>& radii_m, std::uint64_t seed);
 // monomers of material 1 take mix_radius_m instead.
 // Which monomers of n are of material 1: round(fraction n) of them, drawn from the seed.
 std::vector<std::uint8_t> draw_mix(std::size_t n, double fraction, std::uint64_t seed);
+// The number fraction of material 1 whose monomers (of mass m1_kg, against m0_kg for material
+// 0) carry the mass fraction w: n1/N = (w/m1)/(w/m1 + (1 - w)/m0).
+double mix_number_fraction_of_mass(double mass_fraction, double m0_kg, double m1_kg);
 Aggregate generate_aggregate(const GenerateConfig& g, double radius_m);
 
 Vec3 center_of_mass(const std::vector<Vec3>& x);

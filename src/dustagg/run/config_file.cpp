@@ -305,10 +305,9 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
       if (mix.has("number_fraction")) {
         g.mix_number_fraction = mix.number("number_fraction", 0.0);
       } else {
-        // w = n1 m1/(n0 m0 + n1 m1) -> n1/N = (w/m1)/(w/m1 + (1 - w)/m0), the masses of monomers of mean radius
-        const double w = mix.number("mass_fraction", 0.0);
-        const double m0 = physics::monomer_mass(c.material), m1 = physics::monomer_mass(*c.mix);
-        g.mix_number_fraction = w >= 1.0 ? 1.0 : (w / m1) / (w / m1 + (1.0 - w) / m0);
+        // The masses of monomers of each material's mean radius.
+        g.mix_number_fraction = mix_number_fraction_of_mass(mix.number("mass_fraction", 0.0), physics::monomer_mass(c.material),
+                                                            physics::monomer_mass(*c.mix));
       }
       g.mix_radius_m = c.mix->radius_m;
       if (table && g.radii.table.size() > 128)
