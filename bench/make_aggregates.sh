@@ -14,8 +14,8 @@ for n in "${@:-4096 16384}"; do
     [ -f bench/data/agg$n1.xyz ] && [ -f bench/data/agg$n1.data ] && continue
     sed "s/^n = 4096/n = $n1/" bench/aggregate.toml > bench/data/aggregate$n1.toml
     build/dustagg run bench/data/aggregate$n1.toml -o bench/data/agg$n1 --overwrite > bench/data/agg$n1.log
-    build/dustagg convert bench/data/agg$n1/compressed.state -o bench/data/agg$n1.xyz
-    build/dustagg convert bench/data/agg$n1/compressed.state -o bench/data/agg$n1.data
+    build/dustagg convert bench/data/agg$n1/compressed.state -o bench/data/agg$n1.xyz --overwrite
+    build/dustagg convert bench/data/agg$n1/compressed.state -o bench/data/agg$n1.data --overwrite
   done
 done
 ls -la bench/data/*.xyz bench/data/agg*.data

@@ -15,8 +15,8 @@ for seed in ${SEEDS:-1 2 3 4 5}; do
   d=$W/s$seed; mkdir -p $d
   sed "s/^seed = .*/seed = $seed/" $S/compress.toml > $d/compress.toml
   [ -f $d/compress/summary.json ] || build/dustagg run $d/compress.toml -o $d/compress --overwrite > $d/compress.log
-  build/dustagg convert $d/compress/compressed.state -o $d/compressed.xyz > /dev/null
-  build/dustagg convert $d/compress/compressed.state -o $d/compressed.data > /dev/null
+  build/dustagg convert $d/compress/compressed.state -o $d/compressed.xyz --overwrite > /dev/null
+  build/dustagg convert $d/compress/compressed.state -o $d/compressed.data --overwrite > /dev/null
   cp $S/stretch.toml $d/stretch.toml
   build/dustagg run $d/stretch.toml -o $d/dustagg --overwrite > $d/dustagg.log
   start=$(date +%s.%N)

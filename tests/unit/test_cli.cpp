@@ -210,6 +210,19 @@ TEST(Cli, GenerateWritesAMixByNumberOrMassFractionAndKeepsAnExistingFile) {
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "out" / "summary.json"))["mix"]["material"], "silicate");
 }
 
+TEST(Cli, ConvertKeepsAnExistingFileUnlessOverwrite) {
+  const fs::path d = fresh_dir("convert_overwrite");
+  ASSERT_EQ(run_cli("generate bcca -n 16 -o " + (d / "a.xyz").string(), d).code, 0);
+  ASSERT_EQ(run_cli("convert " + (d / "a.xyz").string() + " -o " + (d / "a.data").string(), d).code, 0);
+  write(d / "a.data", "mine");
+  const Result again = run_cli("convert " + (d / "a.xyz").string() + " -o " + (d / "a.data").string(), d);
+  EXPECT_NE(again.code, 0);
+  EXPECT_NE(again.err.find("exists (--overwrite replaces it)"), std::string::npos) << again.err;
+  EXPECT_EQ(slurp(d / "a.data"), "mine");
+  ASSERT_EQ(run_cli("convert " + (d / "a.xyz").string() + " -o " + (d / "a.data").string() + " --overwrite", d).code, 0);
+  EXPECT_NE(slurp(d / "a.data"), "mine");
+}
+
 TEST(Cli, NumericalFaultStopsWithTheLastGoodState) {
   const fs::path d = fresh_dir("fault");
   // A monomer thrown at 2 km/s: at the largest allowed time step it moves 1.2 radii a step,

@@ -2,6 +2,7 @@
 // the files' extensions: a dustagg state (.state, read), extended XYZ (.xyz) and LAMMPS data
 // (.data or .lmp; atom_style sphere, units si). Monomer masses (the XYZ's masses column, the
 // LAMMPS density) come from the material, which the files do not record.
+#include <filesystem>
 #include <algorithm>
 #include <iostream>
 #include <memory>
@@ -39,14 +40,17 @@ ParticleFile read_any(const std::string& path) {
 }  // namespace
 
 void register_convert(CLI::App& app) {
-  struct Opts { MaterialOptions material; std::string in, out; };
+  struct Opts { MaterialOptions material; std::string in, out; bool overwrite = false; };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("convert", "an aggregate between formats: .state or .xyz or LAMMPS data -> .xyz or LAMMPS data (.data, .lmp)");
   cmd->add_option("input", o->in, "a dustagg state (.state), extended XYZ (.xyz) or LAMMPS data file (.data, .lmp)")->required();
   cmd->add_option("-o,--output", o->out, "the file to write (.xyz, .data or .lmp)")->required();
   o->material.add_to(*cmd);
+  cmd->add_flag("--overwrite", o->overwrite, "replace the output file if it exists");
   cmd->callback([o] {
     const physics::MaterialInputs m = o->material.resolve();
+    if (!o->overwrite && std::filesystem::exists(o->out) && !std::filesystem::is_directory(o->out))
+      throw InputError("-o: " + o->out + " exists (--overwrite replaces it)");
     if (!ends_with(o->out, ".xyz") && !is_lammps(o->out))
       throw InputError(o->out + ": unknown output format: give a .xyz, .data or .lmp file name");
     ParticleFile f = read_any(o->in);
