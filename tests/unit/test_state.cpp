@@ -150,6 +150,34 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
   }
 }
 
+// A stress read every step (as a stretch and a compression read it): on several threads each
+// thread then sums its blocks' kinetic tensor inside the step, and every step's stress has
+// the one-thread bits, with the owners' gather and, summed apart, without it.
+TEST(State, TheStressReadEveryStepIsTheSameOnAnyThreadCount) {
+  const int before = omp_get_max_threads();
+  auto stresses = [](int threads, bool owner_gathers) {
+    omp_set_num_threads(threads);
+    Simulation sim = fixtures::stretched_cluster(1100, 29);
+    sim.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from, true, true,
+                                   true, owner_gathers);
+    std::vector<Sym3> out;
+    for (int step = 0; step < 300; ++step) {
+      sim.step();
+      out.push_back(sim.stress());
+    }
+    return out;
+  };
+  const std::vector<Sym3> one = stresses(1, true);
+  for (int threads : {2, 3})
+    for (bool owner_gathers : {true, false}) {
+      const std::vector<Sym3> many = stresses(threads, owner_gathers);
+      for (std::size_t k = 0; k < one.size(); ++k)
+        for (int c = 0; c < 6; ++c)
+          ASSERT_TRUE(same_bits(one[k][c], many[k][c])) << threads << " threads, step " << k << ", component " << c;
+    }
+  omp_set_num_threads(before);
+}
+
 // Several blocks of the contact pass (over 256 monomers), a stretching box and a restart
 // in the middle: every sum, not only the trajectory, equals the uninterrupted run's.
 TEST(State, LargeSystemContinuesBitForBitIncludingTheSums) {

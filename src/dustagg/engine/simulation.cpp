@@ -204,6 +204,7 @@ void Simulation::update_per_particle_constants() {
 }
 
 void Simulation::refresh() {
+  kinetic_blocks_step_ = UINT64_MAX;
   update_per_particle_constants();
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
   rebuild_neighbors();
@@ -302,6 +303,13 @@ void Simulation::step() {
     drift_parts_.assign(static_cast<std::size_t>(threads), DriftPart{});
   }
   bool passed = false;  // the pass ran in the region
+  // Where the stress was read after the last step (a stretch or a compression reads it every
+  // step), each thread sums the kinetic tensor of its own blocks at the end of the pass, in
+  // this region, rather than in a region of its own when the stress is read. Its blocks'
+  // velocities are final there: it kicked all of them itself (the owners' gather).
+  const bool kinetic_wanted = one_region && stress_read_at_step_ == step_ && (plan.owner_gathers || !plan.any_shared);
+  bool kinetic_done = false;
+  if (kinetic_wanted) kinetic_blocks_.resize(block_begin_.size() - 1);
   double t_pass = 0.0, t_gather = 0.0;
   const double power_before = boundary_power_;
 #pragma omp parallel num_threads(threads) reduction(| : bad, crossed) reduction(max : max_disp2)
@@ -353,8 +361,15 @@ void Simulation::step() {
       if (pass_now) {
         if (me == 0) t_pass = omp_get_wtime();
         pass_in_team(plan, me, team, t_gather, halo_now);
+        if (kinetic_wanted && team == plan.threads) {
+          const auto [kb_first, kb_last] = blocks_of_thread(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
+          for (std::size_t kb = kb_first; kb < kb_last; ++kb) kinetic_blocks_[kb] = kinetic_of_block(kb);
+        }
       }
-      if (me == 0) passed = pass_now;
+      if (me == 0) {
+        passed = pass_now;
+        kinetic_done = pass_now && kinetic_wanted && team == plan.threads;
+      }
     }
   }
   if (bad) report_fault();
@@ -378,6 +393,7 @@ void Simulation::step() {
     compute_forces(dt_, false, half, true, t_forces);  // includes the second half kick (and times its phases)
   }
   ++timings_.steps;
+  kinetic_blocks_step_ = kinetic_done ? step_ + 1 : UINT64_MAX;
   boundary_work_ += 0.5 * (power_before + boundary_power_) * dt_ + remap_work;
   ++step_;
   time_ += dt_;
@@ -462,14 +478,25 @@ std::pair<std::size_t, std::size_t> Simulation::blocks_of_thread(std::size_t t, 
 // velocities into its cache, and the other thread's next drift then waited for them (on two
 // threads, the drift of the N = 16384 compression's first 20,000 steps took 2.4 s, 1.0 s
 // without that sum).
+Sym3 Simulation::kinetic_of_block(std::size_t b) const {
+  return kinetic_tensor_of(p_, b * kParticleBlock, std::min((b + 1) * kParticleBlock, p_.size()));
+}
+
 Sym3 Simulation::kinetic_tensor() const {
+  stress_read_at_step_ = step_;
   const std::size_t n = p_.size();
   const std::size_t nblocks = (n + kParticleBlock - 1) / kParticleBlock;
   if (nblocks <= 1) return kinetic_tensor_of(p_, 0, n);
+  // This step's blocks, summed by their threads in the step's region (step()).
+  if (kinetic_blocks_step_ == step_ && kinetic_blocks_.size() == nblocks) {
+    Sym3 total = kinetic_blocks_[0];
+    for (std::size_t b = 1; b < nblocks; ++b)
+      for (int c = 0; c < 6; ++c) total[c] += kinetic_blocks_[b][c];
+    return total;
+  }
   std::vector<Sym3> block(nblocks);
   auto sum_blocks = [&](std::size_t b_first, std::size_t b_last) {
-    for (std::size_t b = b_first; b < b_last; ++b)
-      block[b] = kinetic_tensor_of(p_, b * kParticleBlock, std::min((b + 1) * kParticleBlock, n));
+    for (std::size_t b = b_first; b < b_last; ++b) block[b] = kinetic_of_block(b);
   };
   const int threads = thread_count();
   if (threads > 1) {

@@ -98,7 +98,10 @@ class Simulation {
   void set_length_rate(const Vec3& rate) { box_.set_length_rate(rate); }
 
   const Particles& particles() const { return p_; }
-  Particles& mutable_particles() { return p_; }  // tests and protocols; call refresh() after edits
+  Particles& mutable_particles() {  // tests and protocols; call refresh() after edits
+    kinetic_blocks_step_ = UINT64_MAX;  // the velocities may change
+    return p_;
+  }
   const PeriodicBox& box() const { return box_; }
   const EnergyLedger& ledger() const { return ledger_; }
   const SimulationSettings& settings() const { return settings_; }
@@ -154,6 +157,12 @@ class Simulation {
   [[noreturn]] void report_fault() const;
   int thread_count() const;  // the threads a step uses (see min_particles_per_thread)
   Sym3 kinetic_tensor() const;  // sum_i m_i v_i v_i [J], in a fixed order on any thread count
+  Sym3 kinetic_of_block(std::size_t b) const;  // the sum over the monomers of block b
+  // The kinetic tensor's blocks as the last step's threads summed them (valid at step
+  // kinetic_blocks_step_), and the step at which the stress was last read.
+  std::vector<Sym3> kinetic_blocks_;
+  std::uint64_t kinetic_blocks_step_ = UINT64_MAX;
+  mutable std::uint64_t stress_read_at_step_ = UINT64_MAX;
   void setup_species_and_neighbors();
   void rebuild_neighbors();
   // 1/m, 1/I and the solid volume, from the particle arrays (at setup and in refresh()).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <ostream>
