@@ -14,8 +14,9 @@ DIR/which_radius.csv: per N, relative sd and phi_init, the seeds, the mean and s
 P/P_mono, r_eff with its standard error, and each candidate radius (the number mean <r>, the
 surface-weighted <r^3>/<r^2>, the volume-weighted <r^4>/<r^3>, and twice the harmonic mean
 of the contacts' reduced radii, which is r0 for identical monomers) with r_eff over it; and
-DIR/speed.csv: P_max at phi_init 0.2 against the compression's face speed, per relative sd.
-DIR defaults to this folder."""
+DIR/speed.csv: P_max at phi_init 0.2 against the compression's face speed, per relative sd;
+DIR/stretch_speed.csv: P_max at phi_init 0.2 with the stretch at f = 0.03 over the default
+f = 0.1, paired by seed (stretch_speed/). DIR defaults to this folder."""
 import csv
 import glob
 import math
@@ -129,6 +130,34 @@ def speed_table(radii):
     return rows
 
 
+def stretch_speed_table(radii):
+    """P_max at phi_init 0.2 with the stretch's boundary at f = 0.03 of c_s,eff(phi_init)
+    (stretch_speed/) against the default f = 0.1 (the lognormal sweep's runs), from the same
+    compressed aggregates, paired by seed, per relative sd."""
+    table = os.path.join(HERE, "stretch_speed", "table.csv")
+    if not os.path.exists(table):
+        return []
+    with open(table) as fh:
+        sd_of_point = {int(r["point"]): round(float(r["generate.radius_relative_sd"]), 4) for r in csv.DictReader(fh)}
+    default = {(sd, seed): P for (sd, phi, seed), (P, _) in load_runs("lognormal", radii).items() if math.isclose(phi, 0.2, rel_tol=1e-3)}
+    pairs = {}  # sd -> [(P at 0.03, P at 0.1)]
+    for path in sorted(glob.glob(os.path.join(HERE, "stretch_speed", "runs", "*", "summary.json"))):
+        run = os.path.basename(os.path.dirname(path))
+        point, seed = (int(x) for x in run[1:].split("_s"))
+        sd = sd_of_point[point]
+        if (sd, seed) in default:
+            pairs.setdefault(sd, []).append((dustagg.read_run(os.path.dirname(path)).summary["tensile_strength_Pa"], default[(sd, seed)]))
+    rows = []
+    for sd in sorted(pairs):
+        ratios = [slow / fast for slow, fast in pairs[sd]]
+        rows.append({"relative_sd": sd, "seeds": len(ratios),
+                     "P_max_f0.1_mean_Pa": round(statistics.mean(f for _, f in pairs[sd]), 1),
+                     "P_max_f0.03_mean_Pa": round(statistics.mean(s for s, _ in pairs[sd]), 1),
+                     "ratio_mean": round(statistics.mean(ratios), 3),
+                     "ratio_se": round(statistics.stdev(ratios) / math.sqrt(len(ratios)), 3) if len(ratios) > 1 else ""})
+    return rows
+
+
 def plot(rows, png, speeds=()):
     import matplotlib
     matplotlib.use("Agg")
@@ -173,6 +202,11 @@ def main():
         dustagg.write_csv(os.path.join(args.out, "speed.csv"), speeds)
     for r in speeds:
         print(f"sd {r['relative_sd']} compression speed {r['speed_factor']}: P_max {r['P_max_mean_Pa']} +- {r['P_max_se_Pa']} Pa ({r['seeds']} seeds)")
+    stretch = stretch_speed_table(radii)
+    if stretch:
+        dustagg.write_csv(os.path.join(args.out, "stretch_speed.csv"), stretch)
+    for r in stretch:
+        print(f"sd {r['relative_sd']} stretch at f = 0.03 over f = 0.1: {r['ratio_mean']} +- {r['ratio_se']} ({r['seeds']} seeds paired)")
     for r in rows:
         print(f"N {r['N']} sd {r['relative_sd']} phi_init {r['phi_init']}: P/P_mono {r['P_over_P_mono']} ({r['seeds']} seeds), r_eff {r['r_eff_m']} m; "
               + ", ".join(f"{n.split()[0]} {r[f'r_eff / {n}']}" for n in CANDIDATES))
