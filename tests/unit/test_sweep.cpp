@@ -104,6 +104,8 @@ TEST(Tensile, TinyRunWritesEveryFileConsistently) {
   EXPECT_LE(last_phi, 0.6 * 0.1 + 0.01);
   EXPECT_EQ(s["stretch"]["window_at_max"].get<int>(), row_best);
   EXPECT_EQ(s["stretch"]["maximum_may_be_unresolved"].get<bool>(), row_best <= 1);
+  // The maximum among the last stop_windows_below (paper-2019: 3) windows: a lower bound.
+  EXPECT_EQ(s["stretch"]["maximum_at_stop"].get<bool>(), rows - 1 - row_best < 3);
   // The strain at the maximum, and the strain of one window at the start.
   const double phi0 = s["phi_init"].get<double>();
   EXPECT_NEAR(s["stretch"]["strain_at_max"].get<double>(), phi0 / phi_best - 1, 1e-12);
@@ -175,6 +177,21 @@ TEST(Tensile, AMaximumInTheFirstWindowsIsFlagged) {
   ASSERT_LE(s["stretch"]["window_at_max"].get<int>(), 1) << "the stretch got longer: make the windows longer";
   EXPECT_TRUE(s["stretch"]["maximum_may_be_unresolved"].get<bool>());
   EXPECT_NE(r.out.find("stretch: warning: the maximum is in window"), std::string::npos) << r.out;
+}
+
+// A stretch that stops (at stop_phi_fraction phi_init) while its stress is still at its
+// maximum has a lower bound for its tensile strength: the run says so, on its output and in
+// summary.json.
+TEST(Tensile, AMaximumAtTheStopIsFlagged) {
+  const fs::path d = sweep_dir("max_at_stop");
+  std::string cfg = kTinyTensile;
+  cfg.replace(cfg.find("stop_phi_fraction = 0.6"), 23, "stop_phi_fraction = 0.98");
+  std::ofstream(d / "t.toml") << cfg;
+  const auto r = dustagg::fixtures::run_cli("run " + (d / "t.toml").string() + " -o " + (d / "out").string(), d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
+  EXPECT_TRUE(s["stretch"]["maximum_at_stop"].get<bool>()) << s["stretch"].dump();
+  EXPECT_NE(r.out.find("the stress was still at its maximum when the stretch stopped"), std::string::npos) << r.out;
 }
 
 TEST(Sweep, KilledSweepResumesWithoutRedoingWork) {

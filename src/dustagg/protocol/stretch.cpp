@@ -124,6 +124,15 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   const double lx0 = sim.box().length().x * res.phi_final / res.phi_init;
   res.window_steps = window;
   res.window_strain = 2.0 * v_b * static_cast<double>(window) * sim.dt() / lx0;
+  res.maximum_at_stop = maximum_at_stop(res, pr.tracker.windows, cfg.stop_windows_below);
+  if (res.maximum_at_stop && warn) {
+    char where[96];
+    std::snprintf(where, sizeof where, "window %llu of %llu, phi = %.3g phi_init",
+                  static_cast<unsigned long long>(res.window_at_max + 1), static_cast<unsigned long long>(pr.tracker.windows),
+                  res.phi_at_max / res.phi_init);
+    warn(std::string("the stress was still at its maximum when the stretch stopped (") + where + ", stop: " + res.stop_reason +
+         "): the tensile strength is a lower bound; a smaller stop_phi_fraction stretches further");
+  }
   if (maximum_may_be_unresolved(res) && warn) {
     char strain[32];
     std::snprintf(strain, sizeof strain, "%.2g%%", res.window_strain * 100.0);

@@ -85,12 +85,21 @@ struct StretchResult {
   // strain; 10,000 steps at 0.1 m/s are 1.2% at N = 4096 and phi 0.5, studies/protocol).
   double window_strain = 0.0;
   std::uint64_t window_steps = 0;  // the window used: average_steps, or from average_strain
+  bool maximum_at_stop = false;    // see maximum_at_stop() below
 };
 
 // Whether the maximum came so early (window 0 or 1) that the stress may have risen and fallen
 // within about one window, so that the window mean lies below the peak: dense aggregates
 // (phi_init >= 0.3) peak within 1% of strain, inside the paper's 10,000-step windows.
 inline bool maximum_may_be_unresolved(const StretchResult& r) { return r.window_at_max <= 1; }
+
+// Whether the stretch ended with its maximum among its last stop_windows_below windows (of
+// `windows`): it stopped at stop_phi_fraction phi_init (or max_steps) while the stress was
+// still at or near its maximum, so that the tensile strength is a lower bound. The
+// stress-based stop always lies further from the maximum.
+inline bool maximum_at_stop(const StretchResult& r, std::uint64_t windows, std::uint64_t stop_windows_below) {
+  return windows > 0 && windows - 1 - r.window_at_max < stop_windows_below;
+}
 
 // Where a stretch stands: everything its loop carries from one step to the next, so that a
 // checkpoint taken after any step continues it exactly.
