@@ -28,6 +28,7 @@ SWEEPS = {
     "gamma": ("gamma [J/m^2]", lambda s, c: s["gamma_J_m2"], 0.1),
     "r0": ("r0 [m]", lambda s, c: s["r0_m"], 1e-7),
     "n": ("N", lambda s, c: s["N"], 4096),
+    "n_large": ("N", lambda s, c: s["N"], 4096),
 }
 
 
