@@ -536,7 +536,9 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
 
 // Phase 2 (only where particles are shared): each shared particle sums the slots of its
 // pairs in pair order, which is again the one-thread order, then gets its half kick.
-// Member `member` of a team of `team` threads takes its share of the shared particles.
+// Member `member` of a team of `team` threads takes the shared particles of the threads it
+// stands for (owner_gathers: the thread that drifts them next writes them), else an even
+// share of them by count.
 void Simulation::gather_shared(const PassPlan& plan, int member, int team) {
   if (plan.owner_gathers) {
     for (int t = member; t < plan.threads; t += team)
