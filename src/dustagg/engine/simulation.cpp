@@ -470,6 +470,10 @@ std::pair<std::size_t, std::size_t> Simulation::blocks_of_thread(std::size_t t, 
   return {nblocks * t / nt, nblocks * (t + 1) / nt};
 }
 
+Sym3 Simulation::kinetic_of_block(std::size_t b) const {
+  return kinetic_tensor_of(p_, b * kParticleBlock, std::min((b + 1) * kParticleBlock, p_.size()));
+}
+
 // sum_i m_i v_i v_i per block of the contact pass's kParticleBlock monomers, the blocks then
 // added in block order: a fixed order, so the same bits on any thread count (and, for up to
 // one block, the bits of one sum over all monomers). On several threads each thread sums the
@@ -478,10 +482,6 @@ std::pair<std::size_t, std::size_t> Simulation::blocks_of_thread(std::size_t t, 
 // velocities into its cache, and the other thread's next drift then waited for them (on two
 // threads, the drift of the N = 16384 compression's first 20,000 steps took 2.4 s, 1.0 s
 // without that sum).
-Sym3 Simulation::kinetic_of_block(std::size_t b) const {
-  return kinetic_tensor_of(p_, b * kParticleBlock, std::min((b + 1) * kParticleBlock, p_.size()));
-}
-
 Sym3 Simulation::kinetic_tensor() const {
   stress_read_at_step_ = step_;
   const std::size_t n = p_.size();
