@@ -39,7 +39,7 @@ double CalibratedPrefactor::sigma_C(double x) const {
 
 const CalibratedPrefactor& dustagg_calibration() {
   // studies/universality/trend.json (test StrengthModel.TheCalibrationIsTheStudys).
-  static const CalibratedPrefactor c{0.15246, 0.01141, 9.5166e-05, 1.4913e-05, 3.6863e-05, 0.0002287, 0.008422};
+  static const CalibratedPrefactor c{0.15346, 0.01158, 9.5387e-05, 1.4919e-05, 3.69e-05, 0.0002287, 0.008422};
   return c;
 }
 
