@@ -33,7 +33,6 @@
 // threads also prints how long a cache line takes between the two threads and back, before
 // and after: what decides how much the lines the threads share cost.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +45,7 @@
 #include <vector>
 
 #include "benchmark_aggregate.hpp"
+#include "line_round_trip.hpp"
 
 using namespace dustagg;
 
@@ -135,34 +135,11 @@ int check_same_trajectory(const Simulation (&sims)[2]) {
   return 0;
 }
 
-// The time for a cache line to go from one thread of a team of two to the other and back
-// [ns] (the median of 20 rounds of 2000 exchanges through one atomic): what every line the two
-// threads share costs. A virtual machine's two vCPUs may sit on one die (about 0.1 us here)
-// or on two (0.3-0.5 us), and can move between the two within minutes.
+// A cache line's round trip between the two threads [ns]: the median of 20 rounds of 2000
+// exchanges (bench/line_round_trip.hpp).
 double line_round_trip_ns() {
-  alignas(64) static std::atomic<int> turn{0};
   std::vector<double> rounds;
-  for (int r = 0; r < 20; ++r) {
-    constexpr int kExchanges = 2000;
-    turn.store(0);
-    double seconds = 0.0;
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 2) {
-        const int me = omp_get_thread_num();
-#pragma omp barrier
-        const auto t0 = std::chrono::steady_clock::now();
-        for (int e = 0; e < kExchanges; ++e) {
-          const int mine = 2 * e + me;  // thread 0 moves on even turns, thread 1 on odd ones
-          while (turn.load(std::memory_order_acquire) != mine) {
-          }
-          turn.store(mine + 1, std::memory_order_release);
-        }
-        if (me == 0) seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      }
-    }
-    rounds.push_back(seconds / kExchanges * 1e9);
-  }
+  for (int r = 0; r < 20; ++r) rounds.push_back(1e3 * bench::line_round_trip_us(2000));
   std::sort(rounds.begin(), rounds.end());
   return rounds[rounds.size() / 2];
 }

@@ -13,18 +13,13 @@
 #include <cstdlib>
 #include <omp.h>
 #include <vector>
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
+
+#include "line_round_trip.hpp"
 
 namespace {
 
-// What a waiting thread does between two looks at the flag.
-inline void relax() {
-#if defined(__x86_64__) || defined(__i386__)
-  _mm_pause();
-#endif
-}
+using dustagg::bench::line_round_trip_us;
+using dustagg::bench::relax;
 
 // Two threads meet when both have arrived; the last to arrive starts the next generation.
 class SpinBarrier {
@@ -88,29 +83,6 @@ double spin_barrier_us(int repeats) {
     for (int r = 0; r < repeats; ++r) barrier.wait();
 #pragma omp single
     t1 = omp_get_wtime();
-  }
-  return (t1 - t0) / repeats * 1e6;
-}
-
-double line_round_trip_us(int repeats) {
-  alignas(64) static std::atomic<int> token{0};
-  token.store(0);
-  double t0 = 0.0, t1 = 0.0;
-#pragma omp parallel num_threads(2)
-  {
-    const int me = omp_get_thread_num();
-#pragma omp barrier
-    if (me == 0) t0 = omp_get_wtime();
-    for (int r = 0; r < repeats; ++r) {
-      // Thread 0 writes the odd values, thread 1 the even ones: each waits for the other's.
-      const int mine = 2 * r + 1 + me;
-      while (token.load(std::memory_order_acquire) != mine - 1) relax();
-      token.store(mine, std::memory_order_release);
-    }
-    if (me == 0) {
-      while (token.load(std::memory_order_acquire) != 2 * repeats) relax();
-      t1 = omp_get_wtime();
-    }
   }
   return (t1 - t0) / repeats * 1e6;
 }
