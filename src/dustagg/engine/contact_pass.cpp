@@ -17,20 +17,25 @@ using physics::ContactState;
 using physics::PairConstants;
 using physics::PairGeometry;
 
+// Whether pair k, not bonded, lies beyond the distance at which it forms a contact (its radii,
+// with the set-up's tolerance in an initial pass): then it adds nothing to the pass.
+inline bool Simulation::apart(std::size_t k, bool initial) const {
+  const NeighborPair& pr = neighbors_.pairs()[k];
+  const double reach = (p_.radius[pr.i] + p_.radius[pr.j]) * (1.0 + (initial ? settings_.initial_contact_tolerance : 0.0));
+  return norm2(box_.minimum_image(p_.x[pr.i] - p_.x[pr.j]).dr) > reach * reach;
+}
+
 // One pair: rotate the pointers of a bonded pair over the drift, break, clamp, form, and
 // evaluate its forces. Returns true when the pair contributes forces; `out.lost` is always set.
-// Always inlined into the pass, for the same reason as step_bonded_contact.
+// Not inlined into the pass: its summation loop then holds no call (contact_pass's chunks).
 [[gnu::noinline]] bool Simulation::evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out) {
   out.lost = {};
   const NeighborPair& pr = neighbors_.pairs()[k];
   const std::uint32_t i = pr.i, j = pr.j;
-  const ImageVector im = box_.minimum_image(p_.x[i] - p_.x[j]);
   // Most listed pairs are apart and stay apart: one comparison settles them.
   const bool bonded = contacts_.bonded(k);
-  if (!bonded) {
-    const double reach = (p_.radius[i] + p_.radius[j]) * (1.0 + (initial ? settings_.initial_contact_tolerance : 0.0));
-    if (norm2(im.dr) > reach * reach) return false;
-  }
+  if (!bonded && apart(k, initial)) return false;
+  const ImageVector im = box_.minimum_image(p_.x[i] - p_.x[j]);
   const std::size_t table = p_.species[i] * n_species_ + p_.species[j];
   const PairConstants& pc = pair_table_[table];
   const PairGeometry g{im.dr, box_.image_velocity(p_.v[i] - p_.v[j], im.shift), p_.radius[i], p_.radius[j]};
@@ -377,7 +382,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   const std::size_t k_thread_end = block_begin_[b_last];
   const bool prefetch = p_.size() >= settings_.tuning.prefetch_second_monomers_from;
   // Second monomers from here on belong to later threads: the batch reads them from the halo.
-  const std::uint32_t remote_from = any_shared && use_halo ? static_cast<std::uint32_t>(i_last) : UINT32_MAX;
+  const std::uint32_t remote_from = use_halo ? static_cast<std::uint32_t>(i_last) : UINT32_MAX;
   std::size_t slot_cursor = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t)] : 0;
   const std::size_t slot_end = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t) + 1] : 0;
   for (std::size_t b = b_first; b < b_last; ++b) {
@@ -414,14 +419,10 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
           continue;
         }
         // Most of the rest are pairs apart that stay apart (evaluate_pair's first test,
-        // without the call; they add nothing).
-        const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-        if (!initial && !contacts_.bonded(k)) {
-          const double reach = p_.radius[i] + p_.radius[j];
-          if (norm2(box_.minimum_image(p_.x[i] - p_.x[j]).dr) > reach * reach) {
-            source[lane] = LaneSource::kApart;
-            continue;
-          }
+        // without the call).
+        if (!contacts_.bonded(k) && apart(k, initial)) {
+          source[lane] = LaneSource::kApart;
+          continue;
         }
         source[lane] = evaluate_pair(k, dt_drift, initial, outcome[lane]) ? LaneSource::kOneActive : LaneSource::kOneLossesOnly;
       }
@@ -619,14 +620,14 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   }
 }
 
-// The halo entries of the shared particles that thread t owns: their positions, velocities
-// and spins as the drift left them, which no thread changes before phase 2.
 void Simulation::prefetch_halo_of(int t) const {
   const char* first = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t)]);
   const char* last = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t) + 1]);
   for (const char* a = first; a < last; a += 64) __builtin_prefetch(a, 1, 3);
 }
 
+// The halo entries of the shared particles that thread t owns: their positions, velocities
+// and spins as the drift left them, which no thread changes before phase 2.
 void Simulation::fill_halo_of(int t) {
   const std::size_t s_last = shared_of_thread_[static_cast<std::size_t>(t) + 1];
   for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < s_last; ++s) {

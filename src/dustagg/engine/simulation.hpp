@@ -253,6 +253,7 @@ class Simulation {
     EnergyLedger lost;
     double boundary_power = 0.0;  // F_on_1 . (k o dL/dt) of a pair across the boundary [W]
   };
+  bool apart(std::size_t k, bool initial) const;
   bool evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out);
   // Where a pair of a chunk takes its part of the sums from: a batch's lane, the rolling-slip
   // batch's, nothing (apart), or evaluate_pair with forces or with losses only.
