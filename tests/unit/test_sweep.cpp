@@ -49,6 +49,23 @@ snapshot_phi = [0.08]
 thermo_every = 100000
 )";
 
+// kTinyTensile with its line `line` replaced by `with`, run into the folder out/ of a fresh
+// folder `name`: the CLI's result, that run folder, and its summary.json (empty if it failed).
+struct TinyRun {
+  dustagg::fixtures::CliResult cli;
+  fs::path out;
+  nlohmann::json summary;
+};
+TinyRun run_tiny_tensile(const std::string& name, const std::string& line, const std::string& with) {
+  const fs::path d = sweep_dir(name);
+  std::string cfg = kTinyTensile;
+  cfg.replace(cfg.find(line), line.size(), with);
+  std::ofstream(d / "t.toml") << cfg;
+  TinyRun r{dustagg::fixtures::run_cli("run " + (d / "t.toml").string() + " -o " + (d / "out").string(), d), d / "out", {}};
+  if (r.cli.code == 0) r.summary = nlohmann::json::parse(slurp(r.out / "summary.json"));
+  return r;
+}
+
 // The rows of a CSV table of numbers (stress.csv), after its header line, which goes to `header`.
 std::vector<std::vector<double>> csv_rows(const std::string& text, std::string& header) {
   std::istringstream csv(text);
@@ -138,15 +155,11 @@ TEST(Tensile, TheStretchsOwnTimeStepEqualsAStretchOfTheCompressedStateAtThatStep
 
 // [stretch] average_strain sets the window by strain: average_steps = round(strain L_x0 / (2 v_b dt)).
 TEST(Tensile, AWindowGivenAsAStrainSpansThatStrain) {
-  const fs::path d = sweep_dir("window_strain");
-  std::string cfg = kTinyTensile;
-  cfg.replace(cfg.find("average_steps = 300"), 19, "average_strain = 0.004");
-  std::ofstream(d / "t.toml") << cfg;
-  const auto r = dustagg::fixtures::run_cli("run " + (d / "t.toml").string() + " -o " + (d / "out").string(), d);
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto s = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
+  const TinyRun r = run_tiny_tensile("window_strain", "average_steps = 300", "average_strain = 0.004");
+  ASSERT_EQ(r.cli.code, 0) << r.cli.err;
+  const nlohmann::json& s = r.summary;
   std::string header;
-  const auto rows = csv_rows(slurp(d / "out" / "stress.csv"), header);
+  const auto rows = csv_rows(slurp(r.out / "stress.csv"), header);
   ASSERT_FALSE(rows.empty());
   const std::vector<double>& v = rows.front();
   const double dt = s["dt_s"].get<double>(), lx0 = v[2] - 2 * 0.5 * v[1];  // first row: L_x = L_x0 + 2 v_b t
@@ -156,42 +169,31 @@ TEST(Tensile, AWindowGivenAsAStrainSpansThatStrain) {
   EXPECT_EQ(s["stretch"]["average_strain"].get<double>(), 0.004);
   EXPECT_NEAR(v[1], steps * dt, 1e-6 * steps * dt);  // the first window closes after that many steps
   // Both window keys at once are refused, by name.
-  cfg.replace(cfg.find("average_strain = 0.004"), 22, "average_strain = 0.004\naverage_steps = 300");
-  std::ofstream(d / "both.toml") << cfg;
-  const auto both = dustagg::fixtures::run_cli("run " + (d / "both.toml").string() + " -o " + (d / "out2").string(), d);
-  EXPECT_NE(both.code, 0);
-  EXPECT_NE(both.err.find("[stretch] average_strain and average_steps both set the stress window"), std::string::npos) << both.err;
+  const TinyRun both = run_tiny_tensile("window_strain_both", "average_steps = 300", "average_strain = 0.004\naverage_steps = 300");
+  EXPECT_NE(both.cli.code, 0);
+  EXPECT_NE(both.cli.err.find("[stretch] average_strain and average_steps both set the stress window"), std::string::npos)
+      << both.cli.err;
 }
 
 // A maximum in the first two windows may lie below the peak (the stress rose and fell within
 // about a window): the run says so, on its output and in summary.json.
 TEST(Tensile, AMaximumInTheFirstWindowsIsFlagged) {
-  const fs::path d = sweep_dir("early_max");
-  std::string cfg = kTinyTensile;
   // The tiny stretch takes about 42,000 steps: two windows that count, so the maximum is early.
-  cfg.replace(cfg.find("average_steps = 300"), 19, "average_steps = 20000");
-  std::ofstream(d / "t.toml") << cfg;
-  const auto r = dustagg::fixtures::run_cli("run " + (d / "t.toml").string() + " -o " + (d / "out").string(), d);
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto s = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
-  ASSERT_LE(s["stretch"]["window_at_max"].get<int>(), 1) << "the stretch got longer: make the windows longer";
-  EXPECT_TRUE(s["stretch"]["maximum_may_be_unresolved"].get<bool>());
-  EXPECT_NE(r.out.find("stretch: warning: the maximum is in window"), std::string::npos) << r.out;
+  const TinyRun r = run_tiny_tensile("early_max", "average_steps = 300", "average_steps = 20000");
+  ASSERT_EQ(r.cli.code, 0) << r.cli.err;
+  ASSERT_LE(r.summary["stretch"]["window_at_max"].get<int>(), 1) << "the stretch got longer: make the windows longer";
+  EXPECT_TRUE(r.summary["stretch"]["maximum_may_be_unresolved"].get<bool>());
+  EXPECT_NE(r.cli.out.find("stretch: warning: the maximum is in window"), std::string::npos) << r.cli.out;
 }
 
 // A stretch that stops (at stop_phi_fraction phi_init) while its stress is still at its
 // maximum has a lower bound for its tensile strength: the run says so, on its output and in
 // summary.json.
 TEST(Tensile, AMaximumAtTheStopIsFlagged) {
-  const fs::path d = sweep_dir("max_at_stop");
-  std::string cfg = kTinyTensile;
-  cfg.replace(cfg.find("stop_phi_fraction = 0.6"), 23, "stop_phi_fraction = 0.98");
-  std::ofstream(d / "t.toml") << cfg;
-  const auto r = dustagg::fixtures::run_cli("run " + (d / "t.toml").string() + " -o " + (d / "out").string(), d);
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto s = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
-  EXPECT_TRUE(s["stretch"]["maximum_at_stop"].get<bool>()) << s["stretch"].dump();
-  EXPECT_NE(r.out.find("the stress was still at its maximum when the stretch stopped"), std::string::npos) << r.out;
+  const TinyRun r = run_tiny_tensile("max_at_stop", "stop_phi_fraction = 0.6", "stop_phi_fraction = 0.98");
+  ASSERT_EQ(r.cli.code, 0) << r.cli.err;
+  EXPECT_TRUE(r.summary["stretch"]["maximum_at_stop"].get<bool>()) << r.summary["stretch"].dump();
+  EXPECT_NE(r.cli.out.find("the stress was still at its maximum when the stretch stopped"), std::string::npos) << r.cli.out;
 }
 
 TEST(Sweep, KilledSweepResumesWithoutRedoingWork) {
