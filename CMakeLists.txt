@@ -134,6 +134,7 @@ add_executable(dustagg
   src/dustagg/app/cmd_run.cpp
   src/dustagg/app/cmd_demo.cpp
   src/dustagg/app/material_options.cpp
+  src/dustagg/app/output_file.cpp
   src/dustagg/app/cmd_model.cpp
   src/dustagg/app/cmd_generate.cpp
   src/dustagg/app/cmd_sweep.cpp

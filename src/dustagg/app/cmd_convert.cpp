@@ -2,7 +2,6 @@
 // the files' extensions: a dustagg state (.state, read), extended XYZ (.xyz) and LAMMPS data
 // (.data or .lmp; atom_style sphere, units si). Monomer masses (the XYZ's masses column, the
 // LAMMPS density) come from the material, which the files do not record.
-#include <filesystem>
 #include <algorithm>
 #include <iostream>
 #include <memory>
@@ -49,8 +48,7 @@ void register_convert(CLI::App& app) {
   cmd->add_flag("--overwrite", o->overwrite, "replace the output file if it exists");
   cmd->callback([o] {
     const physics::MaterialInputs m = o->material.resolve();
-    if (!o->overwrite && std::filesystem::exists(o->out) && !std::filesystem::is_directory(o->out))
-      throw InputError("-o: " + o->out + " exists (--overwrite replaces it)");
+    refuse_existing_output(o->out, o->overwrite);
     if (!ends_with(o->out, ".xyz") && !is_lammps(o->out))
       throw InputError(o->out + ": unknown output format: give a .xyz, .data or .lmp file name");
     ParticleFile f = read_any(o->in);

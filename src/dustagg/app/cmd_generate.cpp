@@ -5,7 +5,6 @@
 // non-periodic cube enclosing the aggregate (pbc="F F F").
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -55,8 +54,7 @@ void register_generate(CLI::App& app) {
   cmd->add_flag("--overwrite", o->overwrite, "replace the output file if it exists");
   cmd->callback([o] {
     const physics::MaterialInputs m = o->material.resolve();
-    if (!o->overwrite && std::filesystem::exists(o->out) && !std::filesystem::is_directory(o->out))
-      throw InputError("-o: " + o->out + " exists (--overwrite replaces it)");
+    refuse_existing_output(o->out, o->overwrite);
     const bool by_number = o->o_mix_number->count() > 0, by_mass = o->o_mix_mass->count() > 0;
     if (o->mix.empty() && (by_number || by_mass || o->o_mix_radius->count() > 0))
       throw InputError("--mix-number-fraction, --mix-mass-fraction and --mix-radius need --mix (the second material)");

@@ -35,6 +35,9 @@ struct MaterialOptions {
   physics::TwistingModulus twisting_modulus() const;
 };
 
+// Throws InputError when the -o file `path` exists and overwrite is false.
+void refuse_existing_output(const std::string& path, bool overwrite);
+
 // A run on the terminal: its progress line, its log on stdout, SIGINT/SIGTERM as stop requests.
 void run_with_terminal(const RunRequest& request);
 
