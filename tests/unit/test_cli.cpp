@@ -147,7 +147,7 @@ TEST(Cli, InfoJsonHasEveryDerivedConstant) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"R", "m0", "E_star", "G_star", "a0", "F_c", "delta_c", "delta_0", "t_c", "k_s", "k_r",
-                        "k_t", "xi_s_crit", "phi_crit", "E_roll", "E_break"})
+                        "k_t", "xi_s_crit", "phi_crit", "E_roll", "E_break", "v_break"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_NEAR(j["F_c"].get<double>(), 4.712e-8, 1e-11);
   const Result over = run_cli("info --material ice --surface-energy 0.05 --json", d);

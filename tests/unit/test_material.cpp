@@ -64,6 +64,18 @@ TEST(Material, SilicateMatchesPhysicsTable) {
   expect_sig4(effective_sound_speed(si, 0.1), 0.158, "c_s_eff(0.1)", 3);  // table gives 3 figures
 }
 
+// v_break = sqrt(2 E_break/m0) from the table's E_break and m0: 5.407 m/s for ice, 0.09992 m/s
+// for silicate, whose c_s,eff(1) is 15.8 v_break against ice's 4.03.
+TEST(Material, TheBreakingSpeedCarriesTheWorkThatBreaksAContact) {
+  const MaterialInputs ice = ice_preset(), si = silicate_preset();
+  expect_sig4(breaking_speed(ice), std::sqrt(2 * 6.123e-17 / 4.189e-18), "v_break ice", 3);
+  expect_sig4(breaking_speed(si), std::sqrt(2 * 1.197e-17 / 2.398e-15), "v_break silicate", 3);
+  for (const MaterialInputs& m : {ice, si})
+    EXPECT_DOUBLE_EQ(0.5 * monomer_mass(m) * std::pow(breaking_speed(m), 2), derive_pair_constants(m, m).E_break);
+  expect_sig4(effective_sound_speed(ice, 1.0) / breaking_speed(ice), 4.03, "c_s,eff(1)/v_break ice", 3);
+  expect_sig4(effective_sound_speed(si, 1.0) / breaking_speed(si), 15.8, "c_s,eff(1)/v_break silicate", 3);
+}
+
 TEST(Material, TwistingModulusChoiceIsAFactorTwoMinusNu) {
   const MaterialInputs ice = ice_preset();
   const double reduced = derive_pair_constants(ice, ice, TwistingModulus::Reduced).k_t;

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -250,7 +251,7 @@ TEST(Resume, ARunBegunWithoutTheStretchExtensionContinuesWithIt) {
   // from a checkpoint (every 100 steps of the run) also past it.
   ASSERT_GT((stretch_start + 750) / 100 * 100, stretch_start + 600);
   ASSERT_TRUE(killed(run_killed_at(d, stretch_start + 750, true)));
-  EXPECT_NE(slurp(d / "log.txt").find("continuing it with the key"), std::string::npos) << slurp(d / "log.txt");
+  EXPECT_NE(slurp(d / "log.txt").find("[stretch] extend_phi_fraction existed, which change nothing of it"), std::string::npos) << slurp(d / "log.txt");
   EXPECT_NE(slurp(d / "log.txt").find("going on until the maximum lies"), std::string::npos) << slurp(d / "log.txt");
   ASSERT_EQ(run_killed_at(d, 0, true), 0) << slurp(d / "log.txt");
   EXPECT_NE(slurp(d / "log.txt").find("resume: continuing the stretch stage from step " + std::to_string((stretch_start + 750) / 100 * 100)),
@@ -267,4 +268,43 @@ TEST(Resume, ARunBegunWithoutTheStretchExtensionContinuesWithIt) {
   const auto r = run_cli("run " + (done / "run.toml").string() + " -o " + (done / "out").string() + " --resume", done);
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("stretches on (extend_phi_fraction): pass --overwrite"), std::string::npos) << r.err;
+}
+
+// A run begun before the speed caps existed (a config.toml without max_speed_over_v_break) is
+// the same run where the cap lies above every speed its faces took: finished, it is complete;
+// where the cap would have slowed its compression or its stretch, it is another run, refused
+// with the key and the speeds named.
+TEST(Resume, ARunBegunBeforeTheSpeedCapsIsTheSameRunWhereTheyChangeNothing) {
+  using dustagg::fixtures::with_line;
+  // The tiny run's faces: the compression's up to 3 c_s,eff(0.1) = 6.5 m/s, v_b = 0.2
+  // c_s,eff(0.1) = 0.44 m/s; ice's v_break is 5.41 m/s.
+  const std::string base = with_line(dustagg::fixtures::kTinyTensile, "boundary_speed = 0.5", "boundary_speed_factor = 0.2");
+  auto capped = [&](const std::string& compress_cap, const std::string& stretch_cap) {
+    return with_line(with_line(base, "average_steps = 200", "average_steps = 200\nmax_speed_over_v_break = " + compress_cap),
+                     "boundary_speed_factor = 0.2", "boundary_speed_factor = 0.2\nmax_speed_over_v_break = " + stretch_cap);
+  };
+  const fs::path d = fresh_dir("caps_added");
+  std::ofstream(d / "run.toml") << capped("2", "2");
+  ASSERT_EQ(run_killed_at(d, 0, false), 0) << slurp(d / "log.txt");
+  // What a dustagg from before the caps wrote: the same resolved config without them.
+  std::string old_config, line;
+  std::istringstream in(slurp(d / "out" / "config.toml"));
+  while (std::getline(in, line))
+    if (line.rfind("max_speed_over_v_break", 0) != 0) old_config += line + "\n";
+  ASSERT_NE(old_config, slurp(d / "out" / "config.toml"));
+  std::ofstream(d / "out" / "config.toml", std::ios::trunc) << old_config;
+  ASSERT_EQ(run_killed_at(d, 0, true), 0) << slurp(d / "log.txt");
+  EXPECT_NE(slurp(d / "log.txt").find("the run is complete"), std::string::npos) << slurp(d / "log.txt");
+
+  // Caps that bind: 1 v_break = 5.41 m/s under the compression's 6.5, and 0.05 v_break = 0.27
+  // m/s under v_b. Each alone makes another run.
+  std::ofstream(d / "run.toml", std::ios::trunc) << capped("1", "2");
+  EXPECT_NE(run_killed_at(d, 0, true), 0);
+  EXPECT_NE(slurp(d / "log.txt").find("[compress] max_speed_over_v_break v_break = 5.41 m/s"), std::string::npos)
+      << slurp(d / "log.txt");
+  std::ofstream(d / "run.toml", std::ios::trunc) << capped("2", "0.05");
+  EXPECT_NE(run_killed_at(d, 0, true), 0);
+  EXPECT_NE(slurp(d / "log.txt").find("[stretch] max_speed_over_v_break v_break = 0.27 m/s"), std::string::npos)
+      << slurp(d / "log.txt");
+  EXPECT_NE(slurp(d / "log.txt").find("pass --overwrite"), std::string::npos);
 }

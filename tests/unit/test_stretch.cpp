@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "dustagg/physics/contact_law.hpp"
+#include "dustagg/protocol/presets.hpp"
 #include "dustagg/protocol/stretch.hpp"
 #include "support/fixtures.hpp"
 #include "support/same_bits.hpp"
@@ -46,6 +47,37 @@ Simulation stretched_chain(int M, double delta, double vb) {
 }
 
 }  // namespace
+
+// The converged protocol's faces, compression and stretch, never pass 0.25 v_break. For ice at
+// 0.1 um the other rules keep them below it at every phi (0.20 v_break at most: c_s,eff(0.05)
+// for the compression, 0.1 c_s,eff(0.5) for v_b), so the cap changes nothing there; silicate's
+// faces are held to it from phi = 0.016 (compression) and phi_init = 0.16 (stretch) on.
+TEST(Protocol, TheConvergedFacesStayUnderAQuarterOfTheBreakingSpeed) {
+  const ProtocolPreset p = protocol_preset("converged");
+  CompressConfig cc = p.compress;
+  cc.speed_phi_min = compression_speed_floor(0.01, cc.speed_phi_max);
+  for (const physics::MaterialInputs& m : {physics::ice_preset(), physics::silicate_preset()}) {
+    const double K = physics::effective_sound_speed(m, 1.0), v_break = physics::breaking_speed(m);
+    const double cap = kStaticBreakingSpeedFraction * v_break;
+    const bool ice = m.name == "ice";
+    for (double phi : {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5}) {
+      const double law = cc.speed_factor * K * speed_law_filling_factor(cc, phi);
+      EXPECT_EQ(compression_face_speed(cc, K, v_break, phi), ice ? law : std::min(law, cap)) << m.name << " phi " << phi;
+      const double v_b = stretch_boundary_speed(p.stretch, m, phi);
+      const double law_b = kStaticBoundarySpeedFactor * physics::effective_sound_speed(m, phi);
+      EXPECT_EQ(v_b, ice ? law_b : std::min(law_b, cap)) << m.name << " phi_init " << phi;
+      EXPECT_LE(v_b, cap);
+    }
+  }
+  const physics::MaterialInputs si = physics::silicate_preset();
+  EXPECT_EQ(stretch_boundary_speed(p.stretch, si, 0.5), kStaticBreakingSpeedFraction * physics::breaking_speed(si));
+  EXPECT_LT(stretch_boundary_speed(p.stretch, si, 0.1), kStaticBreakingSpeedFraction * physics::breaking_speed(si));
+  // A v_b given in m/s is the user's: not capped.
+  StretchConfig given = p.stretch;
+  given.boundary_speed_factor = 0.0;
+  given.boundary_speed_m_s = 1.0;
+  EXPECT_EQ(stretch_boundary_speed(given, si, 0.5), 1.0);
+}
 
 TEST(Stretch, ChainAcrossTheBoundaryGivesTheHandStress) {
   const physics::PairConstants pc = physics::derive_pair_constants(physics::ice_preset(), physics::ice_preset());

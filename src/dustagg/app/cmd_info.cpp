@@ -102,6 +102,7 @@ void print_material_info(const physics::MaterialInputs& m, physics::TwistingModu
       {"phi_crit", p.phi_t_crit, "rad", "critical twisting angle 1/(16 pi)"},
       {"E_roll", p.E_roll, "J", "energy to roll 90 degrees"},
       {"E_break", p.E_break, "J", "work from equilibrium to breaking"},
+      {"v_break", physics::breaking_speed(m), "m/s", "breaking speed sqrt(2 E_break/m0)"},
       {"c_damp_per_kn", physics::damping_coefficient(p, 1.0), "kg/s", "m0/t_c: damping coefficient per unit k_n"},
       {"phi", phi, "", "filling factor of the next line"},
       {"c_s_eff", physics::effective_sound_speed(m, phi), "m/s", phi_text}};

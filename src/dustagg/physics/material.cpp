@@ -88,6 +88,10 @@ PairConstants derive_pair_constants(const MaterialInputs& m1, const MaterialInpu
   return p;
 }
 
+double breaking_speed(const MaterialInputs& m) {
+  return std::sqrt(2.0 * derive_pair_constants(m, m).E_break / monomer_mass(m));
+}
+
 const MaterialInputs& slowest_material(const MaterialInputs& first, const std::vector<MaterialInputs>& others) {
   const MaterialInputs* slowest = &first;
   for (const MaterialInputs& m : others)

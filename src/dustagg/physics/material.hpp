@@ -64,6 +64,11 @@ double shear_modulus(const MaterialInputs& m);           // E/(2(1+nu)) [Pa]
 // Kataoka et al. 2013 effective sound speed of a compressed aggregate,
 // sqrt(E_roll/(rho0 r0^3)) phi [m/s], with E_roll of identical monomers.
 double effective_sound_speed(const MaterialInputs& m, double filling_factor);
+// The breaking speed v_break = sqrt(2 E_break/m0) of identical monomers [m/s]: the speed at
+// which a monomer carries the work that breaks one contact (E_break, Wada et al. 2007). A face
+// pressing or pulling the aggregate near this speed breaks contacts it only means to load: the
+// protocols cap their face speeds at a fraction of it (docs/physics.md, "The protocol").
+double breaking_speed(const MaterialInputs& m);
 // Of a mix's materials, the one of lowest c_s,eff: the protocols set their face speeds by it,
 // so that the mix is compressed and stretched as slowly as its slowest material needs.
 const MaterialInputs& slowest_material(const MaterialInputs& first, const std::vector<MaterialInputs>& others);

@@ -47,6 +47,13 @@ double speed_law_filling_factor(const CompressConfig& cfg, double phi) {
   return phi;
 }
 
+double compression_face_speed(const CompressConfig& cfg, double K, double v_break, double phi) {
+  double v = std::max(cfg.min_face_speed_m_s, cfg.speed_factor * K * speed_law_filling_factor(cfg, phi));
+  if (cfg.max_face_speed_m_s > 0) v = std::min(v, cfg.max_face_speed_m_s);
+  if (cfg.max_speed_over_v_break > 0) v = std::min(v, cfg.max_speed_over_v_break * v_break);
+  return v;
+}
+
 std::string compression_snapshot_file(double phi) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "compressed_phi%g.state", phi);
@@ -67,6 +74,7 @@ CompressResult run_compression(Simulation& sim, const CompressConfig& cfg,
   using Phase = CompressProgress::Phase;
   const physics::MaterialInputs& m = sim.settings().protocol_material();
   const double K = physics::effective_sound_speed(m, 1.0);  // c_s,eff = K phi
+  const double v_break = physics::breaking_speed(m);
   double solid = 0.0;
   for (double r : sim.particles().radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double L_target = std::cbrt(solid / cfg.target_filling_factor);
@@ -152,8 +160,7 @@ CompressResult run_compression(Simulation& sim, const CompressConfig& cfg,
       if (L <= L_target) break;
       const bool snapshot_pending = pr.snapshots_done < L_snapshot.size();
       const double L_land = snapshot_pending ? L_snapshot[pr.snapshots_done] : L_target;
-      pr.face_speed_m_s = std::max(cfg.min_face_speed_m_s, cfg.speed_factor * K * speed_law_filling_factor(cfg, sim.filling_factor()));
-      if (cfg.max_face_speed_m_s > 0) pr.face_speed_m_s = std::min(pr.face_speed_m_s, cfg.max_face_speed_m_s);
+      pr.face_speed_m_s = compression_face_speed(cfg, K, v_break, sim.filling_factor());
       double rate = -2.0 * pr.face_speed_m_s;
       if (L + rate * dt < L_land) rate = (L_land - L) / dt;  // land on the target exactly
       sim.set_length_rate({rate, rate, rate});

@@ -42,6 +42,12 @@ struct CompressConfig {
   // way are 0.6x as strong in tension at phi_init 0.3 as those built at 0.25 (studies/protocol).
   // The dense end costs almost nothing (steps ~ L^4), so a cap there is nearly free.
   double max_face_speed_m_s = 0.0;
+  // A cap on the face speed as a fraction of the breaking speed v_break = sqrt(2 E_break/m0)
+  // (physics/material.hpp), 0 for none. Faces near v_break knock contacts apart as they press:
+  // silicate compressed at 0.79 v_break loses contacts above phi = 0.37 (coordination 3.57 ->
+  // 2.78) and keeps no pressure when the faces stop; at 0.2 v_break it keeps 5.2 kPa
+  // (studies/static_stretch).
+  double max_speed_over_v_break = 0.0;
   // The speed law in the material's own terms: c_s,eff is evaluated at the filling factor
   // clamped to [speed_phi_min, speed_phi_max] (0: no bound), so that the faces never move
   // slower than speed_factor c_s,eff(speed_phi_min) nor faster than speed_factor
@@ -92,6 +98,11 @@ Placement place_in_spanning_box(std::vector<Vec3>& x, const std::vector<double>&
 // The filling factor at which the speed law evaluates c_s,eff: phi clamped to the config's
 // [speed_phi_min, speed_phi_max].
 double speed_law_filling_factor(const CompressConfig& cfg, double phi);
+
+// The face speed of the shrink at filling factor phi [m/s]: speed_factor c_s,eff at the clamped
+// phi, within [min_face_speed, max_face_speed], at most max_speed_over_v_break v_break. K =
+// c_s,eff(1) and v_break are the protocol material's.
+double compression_face_speed(const CompressConfig& cfg, double K, double v_break, double phi);
 
 // Isotropic pressure, compression positive, from the tension-positive stress.
 double isotropic_pressure(const Sym3& stress);

@@ -23,8 +23,10 @@ std::vector<double> window_means(const std::vector<double>& series, std::size_t 
 }
 
 double stretch_boundary_speed(const StretchConfig& cfg, const physics::MaterialInputs& m, double phi_init) {
-  if (cfg.boundary_speed_factor > 0) return cfg.boundary_speed_factor * physics::effective_sound_speed(m, phi_init);
-  return cfg.boundary_speed_m_s;
+  if (cfg.boundary_speed_factor <= 0) return cfg.boundary_speed_m_s;
+  const double v_b = cfg.boundary_speed_factor * physics::effective_sound_speed(m, phi_init);
+  if (cfg.max_speed_over_v_break > 0) return std::min(v_b, cfg.max_speed_over_v_break * physics::breaking_speed(m));
+  return v_b;
 }
 
 StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
@@ -54,6 +56,15 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
                     "v_b = %.3g m/s is %.2g c_s,eff(phi_init = %.3g) = %.3g m/s, above the %.2g c_s,eff measured to be static: "
                     "the strength may be too low (boundary_speed_factor = %.2g is static)",
                     v_b, v_b / cs, res.phi_init, cs, kStaticBoundarySpeedFactor, kStaticBoundarySpeedFactor);
+      warn(buf);
+    }
+    const double v_break = physics::breaking_speed(sim.settings().protocol_material());
+    if (v_b > kStaticBreakingSpeedFraction * v_break * (1.0 + 1e-9)) {
+      char buf[260];
+      std::snprintf(buf, sizeof buf,
+                    "v_b = %.3g m/s is %.2g of the breaking speed v_break = sqrt(2 E_break/m0) = %.3g m/s, above the %.2g "
+                    "v_break measured to be static: the faces break contacts by their speed, the strength may be too low",
+                    v_b, v_b / v_break, v_break, kStaticBreakingSpeedFraction);
       warn(buf);
     }
     pr.ledger_at_start = sim.ledger();

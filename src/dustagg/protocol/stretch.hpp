@@ -19,6 +19,11 @@ struct StretchConfig {
   // If > 0, v_b = boundary_speed_factor c_s,eff(phi_init) instead: a stretch as static for
   // every material and filling factor as the others at the same factor.
   double boundary_speed_factor = 0.0;
+  // If > 0, a v_b from boundary_speed_factor is at most this fraction of the breaking speed
+  // v_break = sqrt(2 E_break/m0) (physics/material.hpp): where c_s,eff is high against
+  // v_break (silicate, whose E_roll/E_break is 15 times ice's), a stretch at 0.1 c_s,eff(0.5)
+  // breaks the contacts by its speed (studies/static_stretch). A v_b given in m/s is not capped.
+  double max_speed_over_v_break = 0.0;
   std::uint64_t average_steps = 10000;  // window of the stress average
   // If > 0, the window instead spans this strain at the start: average_steps =
   // round(average_strain L_x0 / (2 v_b dt)). A dense aggregate's peak is narrow in strain
@@ -130,8 +135,14 @@ struct StretchProgress {
 // (studies/static_stretch): the converged protocol's v_b, and the limit above which a stretch
 // warns.
 inline constexpr double kStaticBoundarySpeedFactor = 0.1;
+// The largest face speed, as a fraction of v_break, measured to press and pull an aggregate
+// statically: the converged protocol's cap on the compression's faces and on v_b, and the
+// limit above which a stretch warns (studies/static_stretch, dense silicate; ice at r0 =
+// 0.1 um moves at 0.20 v_break or slower under the other rules, so the cap leaves it alone).
+inline constexpr double kStaticBreakingSpeedFraction = 0.25;
 
-// Warns (through `warn`) when v_b is above kStaticBoundarySpeedFactor c_s,eff(phi_init). `after_step`
+// Warns (through `warn`) when v_b is above kStaticBoundarySpeedFactor c_s,eff(phi_init) or
+// kStaticBreakingSpeedFraction v_break. `after_step`
 // is called after every step with `progress` up to date and the stage's fraction (of the strain
 // to stop_phi_fraction phi_init, or once the stretch goes on past it, to extend_phi_fraction
 // phi_init); `on_extend` once, as it goes on past stop_phi_fraction phi_init, with the filling

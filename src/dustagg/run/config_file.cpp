@@ -339,6 +339,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     if (cc.max_face_speed_m_s > 0 && cc.max_face_speed_m_s < cc.min_face_speed_m_s)
       throw comp.error(*root["compress"]["max_face_speed"].node(), "max_face_speed",
                        "must be at least min_face_speed (a cap below the floor), or 0 for no cap");
+    cc.max_speed_over_v_break = comp.number("max_speed_over_v_break", cc.max_speed_over_v_break);
     cc.speed_phi_min = comp.number("speed_phi_min", cc.speed_phi_min);
     cc.speed_phi_max = comp.number("speed_phi_max", cc.speed_phi_max);
     if (cc.speed_phi_max > 0 && cc.speed_phi_max < cc.speed_phi_min)
@@ -369,13 +370,17 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
   if (st.present()) {
     StretchConfig sc = protocol.stretch;
     // A v_b or a window given in the config replaces the preset's other form of it.
-    if (st.has("boundary_speed")) sc.boundary_speed_factor = 0.0;
+    if (st.has("boundary_speed")) sc.boundary_speed_factor = sc.max_speed_over_v_break = 0.0;
     if (st.has("average_steps")) sc.average_strain = 0.0;
     sc.boundary_speed_m_s = st.number("boundary_speed", sc.boundary_speed_m_s);
     sc.boundary_speed_factor = st.number("boundary_speed_factor", sc.boundary_speed_factor);
     if (st.has("boundary_speed") && st.has("boundary_speed_factor"))
       throw st.error(*root["stretch"]["boundary_speed_factor"].node(), "boundary_speed_factor",
                      "and boundary_speed both set v_b: give one of them");
+    sc.max_speed_over_v_break = st.number("max_speed_over_v_break", sc.max_speed_over_v_break);
+    if (st.has("boundary_speed") && st.has("max_speed_over_v_break"))
+      throw st.error(*root["stretch"]["max_speed_over_v_break"].node(), "max_speed_over_v_break",
+                     "caps a v_b from boundary_speed_factor, but boundary_speed gives v_b in m/s: give one of them");
     sc.average_steps = st.integer("average_steps", sc.average_steps);
     sc.average_strain = st.number("average_strain", sc.average_strain);
     if (st.has("average_steps") && st.has("average_strain"))
@@ -490,6 +495,8 @@ std::string to_toml(const RunConfig& c) {
   // Written only when used, so that runs begun before the key existed still resume.
   if (c.compress && c.compress->min_face_speed_m_s > 0) o << "min_face_speed = " << c.compress->min_face_speed_m_s << "\n";
   if (c.compress && c.compress->max_face_speed_m_s > 0) o << "max_face_speed = " << c.compress->max_face_speed_m_s << "\n";
+  if (c.compress && c.compress->max_speed_over_v_break > 0)
+    o << "max_speed_over_v_break = " << c.compress->max_speed_over_v_break << "\n";
   if (c.compress && c.compress->speed_phi_min > 0) o << "speed_phi_min = " << c.compress->speed_phi_min << "\n";
   if (c.compress && c.compress->speed_phi_max > 0) o << "speed_phi_max = " << c.compress->speed_phi_max << "\n";
   if (c.compress && c.compress->dt_tc > 0) o << "dt_tc = " << c.compress->dt_tc << "\n";
@@ -514,6 +521,8 @@ std::string to_toml(const RunConfig& c) {
     if (c.stretch->dt_tc > 0) o << "dt_tc = " << c.stretch->dt_tc << "\n";
     // Written only when it is in use, so that a run without it reads as it did before the key.
     if (c.stretch->extend_phi_fraction > 0) o << "extend_phi_fraction = " << c.stretch->extend_phi_fraction << "\n";
+    if (c.stretch->boundary_speed_factor > 0 && c.stretch->max_speed_over_v_break > 0)
+      o << "max_speed_over_v_break = " << c.stretch->max_speed_over_v_break << "\n";
   }
   if (c.dynamics)
     o << "\n[dynamics]\nsteps = " << c.dynamics->steps << "\nboundary_speed = [" << c.dynamics->boundary_speed_m_s.x

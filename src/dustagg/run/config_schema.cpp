@@ -107,6 +107,8 @@ const std::vector<ConfigKey> kSchema = joined({{
      "evaluate c_s,eff at no higher filling factor than this: a cap on the face speed (0: none)"},
     {"compress", "min_face_speed", T::Number, "0 (none)", 0, 10, false, "m/s", "", "a floor under the face speed"},
     {"compress", "max_face_speed", T::Number, "0 (none)", 0, 100, false, "m/s", "", "a cap on the face speed"},
+    {"compress", "max_speed_over_v_break", T::Number, "0.25 (paper-2019: 0)", 0, 10, false, "v_break", "",
+     "a cap on the face speed as a fraction of the breaking speed v_break = sqrt(2 E_break/m0) (0: none)"},
     {"compress", "dt_tc", T::Number, "0.2 (paper-2019: 0, [integrator] dt_tc)", 0, 0.3, false, "t_c", "",
      "the compression's own time step (0: [integrator] dt_tc)"},
     {"compress", "initial_box_side_rg", T::Number, "2.582 (2 sqrt(5/3))", 0.5, 50, false, "r_g", "",
@@ -126,6 +128,9 @@ const std::vector<ConfigKey> kSchema = joined({{
      "v_b: speed of each x face (L_x = L0 + 2 v_b t); given, it replaces boundary_speed_factor"},
     {"stretch", "boundary_speed_factor", T::Number, "0.1 (paper-2019: none)", 0, 1, true, "", "",
      "v_b as a fraction of c_s,eff(phi_init)"},
+    {"stretch", "max_speed_over_v_break", T::Number, "0.25 (paper-2019: 0)", 0, 10, false, "v_break", "",
+     "a v_b from boundary_speed_factor is at most this fraction of the breaking speed v_break = sqrt(2 E_break/m0) "
+     "(0: none)"},
     {"stretch", "average_steps", T::Integer, "none: average_strain (paper-2019: 10000)", 1, 1099511627776.0, false, "steps",
      "", "window of the stress average in steps; given, it replaces average_strain"},
     {"stretch", "average_strain", T::Number, "0.001 (paper-2019: 0, average_steps)", 0, 0.5, false, "", "",

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -89,7 +90,8 @@ void refuse_unstable_stretch(const StabilityBound& b, double dt_tc, bool own_dt,
 // The steps a compression from the current box to its target is expected to take, by the
 // speed law (for the run's ETA): the shrink, its settling and each snapshot's settling.
 double expected_compression_steps(const CompressConfig& cc, const Simulation& sim, double dt) {
-  const double K = physics::effective_sound_speed(sim.settings().protocol_material(), 1.0);
+  const physics::MaterialInputs& m = sim.settings().protocol_material();
+  const double K = physics::effective_sound_speed(m, 1.0), v_break = physics::breaking_speed(m);
   const double phi0 = sim.filling_factor(), L0 = sim.box().length().x;
   const double L1 = L0 * std::cbrt(phi0 / cc.target_filling_factor);
   double t = 0.0;
@@ -97,9 +99,7 @@ double expected_compression_steps(const CompressConfig& cc, const Simulation& si
   for (int k = 0; k < kParts; ++k) {
     const double La = L0 + (L1 - L0) * k / kParts, Lb = L0 + (L1 - L0) * (k + 1) / kParts;
     const double phi = phi0 * std::pow(L0 / (0.5 * (La + Lb)), 3);
-    double v = std::max(cc.min_face_speed_m_s, cc.speed_factor * K * speed_law_filling_factor(cc, phi));
-    if (cc.max_face_speed_m_s > 0) v = std::min(v, cc.max_face_speed_m_s);
-    t += (La - Lb) / (2.0 * v);
+    t += (La - Lb) / (2.0 * compression_face_speed(cc, K, v_break, phi));
   }
   return t / dt + static_cast<double>(cc.settle_steps) * static_cast<double>(1 + cc.snapshot_filling_factors.size());
 }
@@ -134,6 +134,68 @@ bool stretch_ended_where_extension_would(const json& summary) {
   const json& s = summary["stretch"];
   return s.contains("maximum_at_stop") && !s["maximum_at_stop"].get<bool>();
 }
+
+// The filling factor the run's stretch starts from: the compression's target, or the input's.
+double stretch_start_filling_factor(const RunConfig& cfg) {
+  if (cfg.compress) return cfg.compress->target_filling_factor;
+  std::vector<double> radius;
+  Vec3 box;
+  if (!cfg.state_file.empty()) {
+    SimulationState s = read_state_file(cfg.state_file);
+    radius = std::move(s.radius);
+    box = s.box_length;
+  } else {
+    Start s = load_start(cfg);
+    radius = std::move(s.radius);
+    box = s.box;
+  }
+  double solid = 0.0;
+  for (double r : radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return solid / (box.x * box.y * box.z);
+}
+
+// What the keys a folder's run was begun without (keys_added_later) would change of it, "" if
+// nothing: the extension, where its stretch stopped with the stress still at its maximum; a
+// speed cap, where it lies below a speed the run's faces take.
+std::string what_added_keys_change(const RunConfig& cfg, const std::vector<std::string>& keys, bool stretch_stopped_at_max) {
+  const physics::MaterialInputs& m = cfg.protocol_material();
+  const double v_break = physics::breaking_speed(m);
+  char buf[320];
+  for (const std::string& k : keys) {
+    if (k == "[stretch] extend_phi_fraction" && stretch_stopped_at_max)
+      return "its stretch stopped at stop_phi_fraction with the stress still at its maximum, where this configuration "
+             "stretches on (extend_phi_fraction)";
+    if (k == "[compress] max_speed_over_v_break") {
+      CompressConfig uncapped = *cfg.compress;
+      uncapped.max_speed_over_v_break = 0.0;
+      // The speed law grows with phi, so its fastest is at the target.
+      const double fastest = compression_face_speed(uncapped, physics::effective_sound_speed(m, 1.0), v_break,
+                                                    uncapped.target_filling_factor);
+      const double cap = cfg.compress->max_speed_over_v_break * v_break;
+      if (fastest > cap) {
+        std::snprintf(buf, sizeof buf,
+                      "its compression's faces moved at up to %.3g m/s, where this configuration holds them to "
+                      "[compress] max_speed_over_v_break v_break = %.3g m/s",
+                      fastest, cap);
+        return buf;
+      }
+    }
+    if (k == "[stretch] max_speed_over_v_break") {
+      StretchConfig uncapped = *cfg.stretch;
+      uncapped.max_speed_over_v_break = 0.0;
+      const double phi_init = stretch_start_filling_factor(cfg);
+      const double v_b = stretch_boundary_speed(uncapped, m, phi_init), cap = cfg.stretch->max_speed_over_v_break * v_break;
+      if (v_b > cap) {
+        std::snprintf(buf, sizeof buf,
+                      "its stretch moved the faces at v_b = %.3g m/s, where this configuration holds them to "
+                      "[stretch] max_speed_over_v_break v_break = %.3g m/s",
+                      v_b, cap);
+        return buf;
+      }
+    }
+  }
+  return "";
+}
 }  // namespace
 
 // The folder's rules (run/run_folder.hpp). Sets ckpt_ when the run continues from one.
@@ -154,16 +216,18 @@ bool RunPipeline::prepare_folder() {
   const std::string there = fs::exists(config_there) ? read_text_file(config_there.string(), "config") : "";
   if (req_.overwrite || f.kind == FolderKind::Empty) return true;
   std::string differs = there.empty() ? "" : run_difference(there, config_text_);
-  // A run begun before [stretch] extend_phi_fraction: an unfinished one is judged by its
-  // checkpoint below, a finished one by where its stretch ended.
-  if (!differs.empty() && differs_only_by_the_stretch_extension(there, config_text_)) {
-    const fs::path summary = out_ / "summary.json";
-    if (f.kind != FolderKind::Finished ||
-        stretch_ended_where_extension_would(json::parse(read_text_file(summary.string(), "summary"))))
+  // A run begun before some keys existed (keys_added_later): the same run if they change
+  // nothing of it; an unfinished one is judged again by its checkpoint below.
+  const std::optional<std::vector<std::string>> added = differs.empty() ? std::nullopt
+                                                        : differs_only_by_keys_added_later(there, config_text_);
+  if (added) {
+    const bool at_max = f.kind == FolderKind::Finished &&
+                        stretch_stopped_at_maximum(dir, nlohmann::json::parse(read_text_file((out_ / "summary.json").string(), "summary")));
+    const std::string change = what_added_keys_change(cfg_, *added, at_max);
+    if (change.empty())
       differs.clear();
     else
-      differs += "; its stretch stopped at stop_phi_fraction with the stress still at its maximum, where this configuration "
-                 "stretches on (extend_phi_fraction): pass --overwrite to run it again";
+      differs += "; " + change + ": pass --overwrite to run it again";
   }
   if (!req_.resume) {
     if (f.kind == FolderKind::Finished)
@@ -190,13 +254,17 @@ bool RunPipeline::prepare_folder() {
   if (ckpt_) {
     const std::string d = run_difference(ckpt_->config_toml, config_text_);
     if (!d.empty()) {
-      // A run begun before extend_phi_fraction continues as this one while its stretch is
-      // still ahead or under way (or ended where this one would end it).
-      if (!differs_only_by_the_stretch_extension(ckpt_->config_toml, config_text_) ||
-          !stretch_ended_where_extension_would(ckpt_->summary))
-        throw InputError(dir + ": the checkpoint belongs to a different run (" + d + ")");
-      log_ << "resume: the run was begun without [stretch] extend_phi_fraction, which changes nothing before its stretch "
-              "reaches stop_phi_fraction phi_init: continuing it with the key\n";
+      // A run begun before some keys existed continues as this one where they change nothing
+      // of it (an extension its stretch has not passed, a cap above its faces' speeds).
+      const std::optional<std::vector<std::string>> later = differs_only_by_keys_added_later(ckpt_->config_toml, config_text_);
+      if (!later) throw InputError(dir + ": the checkpoint belongs to a different run (" + d + ")");
+      const std::string change = what_added_keys_change(cfg_, *later, !stretch_ended_where_extension_would(ckpt_->summary));
+      if (!change.empty())
+        throw InputError(dir + ": the checkpoint belongs to a different run (" + d + "; " + change +
+                         "): pass --overwrite to run it again");
+      std::string names;
+      for (const std::string& k : *later) names += (names.empty() ? "" : ", ") + k;
+      log_ << "resume: the run was begun before " << names << " existed, which change nothing of it: continuing it with them\n";
       write_file_atomically((out_ / "config.toml").string(), config_text_);
     }
   } else if (!there.empty()) {

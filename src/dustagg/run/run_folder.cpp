@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+
+#include <toml++/toml.h>
 
 #include "dustagg/io/checkpoint.hpp"
 #include "dustagg/io/error.hpp"
@@ -153,24 +156,58 @@ std::string run_difference(const std::string& there_text, const std::string& her
   }
 }
 
-bool differs_only_by_the_stretch_extension(const std::string& there, const std::string& here) {
-  auto without_extension = [](const std::string& text, bool& had) {
+const std::vector<std::string>& keys_added_later() {
+  static const std::vector<std::string> keys = {"[stretch] extend_phi_fraction", "[compress] max_speed_over_v_break",
+                                                "[stretch] max_speed_over_v_break"};
+  return keys;
+}
+
+std::optional<std::vector<std::string>> differs_only_by_keys_added_later(const std::string& there, const std::string& here) {
+  // The later keys a text has, and the text without the later keys listed in `drop`.
+  auto scan = [](const std::string& text, const std::vector<std::string>& drop, std::vector<std::string>& has) {
     std::istringstream in(text);
     std::string line, out, section;
-    had = false;
     while (std::getline(in, line)) {
       if (starts_with(line, "[")) section = line;
-      if (section == "[stretch]" && starts_with(line, "extend_phi_fraction = ")) {
-        had = true;
-        continue;
+      bool dropped = false;
+      for (const std::string& k : keys_added_later()) {
+        const std::size_t space = k.find(' ');
+        if (section != k.substr(0, space) || !starts_with(line, (k.substr(space + 1) + " = ").c_str())) continue;
+        has.push_back(k);
+        dropped = std::find(drop.begin(), drop.end(), k) != drop.end();
       }
-      out += line + "\n";
+      if (!dropped) out += line + "\n";
     }
     return out;
   };
-  bool there_has = false, here_has = false;
-  const std::string a = without_extension(there, there_has), b = without_extension(here, here_has);
-  return !there_has && here_has && run_difference(a, b).empty();
+  std::vector<std::string> there_has, here_has, added;
+  scan(there, {}, there_has);
+  scan(here, {}, here_has);
+  for (const std::string& k : here_has)
+    if (std::find(there_has.begin(), there_has.end(), k) == there_has.end()) added.push_back(k);
+  if (added.empty()) return std::nullopt;
+  // Every other line, the later keys both have included, must be the same run.
+  std::vector<std::string> ignored;
+  if (!run_difference(there, scan(here, added, ignored)).empty()) return std::nullopt;
+  return added;
+}
+
+// The legacy test is stretch.hpp's maximum_at_stop on the windows stress.csv kept.
+bool stretch_stopped_at_maximum(const std::string& dir, const nlohmann::json& summary) {
+  const fs::path run_dir(dir);
+  if (!summary.contains("stretch")) return false;
+  const nlohmann::json& st = summary["stretch"];
+  if (st.contains("maximum_at_stop")) return st["maximum_at_stop"].get<bool>();
+  std::ifstream csv(run_dir / "stress.csv");
+  if (!csv || !st.contains("window_at_max")) return false;
+  std::uint64_t lines = 0;
+  for (std::string line; std::getline(csv, line);) lines += !line.empty();
+  if (lines < 2) return false;
+  const toml::table cfg = toml::parse_file((run_dir / "config.toml").string());
+  const auto below = cfg["stretch"]["stop_windows_below"].value<std::int64_t>();
+  if (!below) return false;
+  const std::uint64_t windows = lines - 1;
+  return windows - 1 - st["window_at_max"].get<std::uint64_t>() < static_cast<std::uint64_t>(*below);
 }
 
 }  // namespace dustagg

@@ -9,8 +9,11 @@
 // holds a lock (.dustagg.lock), so that two processes never write one folder.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace dustagg {
 
@@ -41,11 +44,20 @@ std::string run_identity(const std::string& resolved_config_toml);
 // "" when the two resolved configs are the same run; else where they first differ.
 std::string run_difference(const std::string& there, const std::string& here);
 
-// Whether a run whose resolved config is `there` was begun before [stretch]
-// extend_phi_fraction existed and is `here` in everything else. Such a run is `here` as far as
-// its stretch went down to stop_phi_fraction phi_init (the key changes nothing before that):
-// its checkpoints continue as `here`, and once finished it is `here` unless its stretch
-// stopped with the stress still at its maximum (summary.json stretch.maximum_at_stop).
-bool differs_only_by_the_stretch_extension(const std::string& there, const std::string& here);
+// The keys added to the resolved config after runs had been begun without them, as
+// "[section] key": [stretch] extend_phi_fraction and the two max_speed_over_v_break. Each
+// changes nothing of some runs (the pipeline decides which: an extension a stretch never
+// reached, a cap above every speed the run's faces take), which are then the same run.
+const std::vector<std::string>& keys_added_later();
+
+// Whether the finished run in `dir` (its summary.json parsed as `summary`) stopped its stretch
+// with the stress still at its maximum: summary.json stretch.maximum_at_stop, or for a run
+// finished before that flag, the same test on its stress.csv windows and its config.toml's
+// stop_windows_below. False for a run without a stretch.
+bool stretch_stopped_at_maximum(const std::string& dir, const nlohmann::json& summary);
+
+// If the resolved config `there` lacks some of keys_added_later() that `here` has and is
+// `here` in everything else: those keys. Otherwise (the same run, or another): nothing.
+std::optional<std::vector<std::string>> differs_only_by_keys_added_later(const std::string& there, const std::string& here);
 
 }  // namespace dustagg

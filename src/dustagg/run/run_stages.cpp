@@ -42,6 +42,10 @@ void RunPipeline::compress_stage() {
   if (cc.dt_tc > 0) log_ << ", dt = " << cc.dt_tc << " t_c";
   if (cc.min_face_speed_m_s > 0) log_ << ", at least " << cc.min_face_speed_m_s << " m/s";
   if (cc.max_face_speed_m_s > 0) log_ << ", at most " << cc.max_face_speed_m_s << " m/s";
+  if (cc.max_speed_over_v_break > 0) {
+    const double v_break = physics::breaking_speed(cfg_.protocol_material());
+    log_ << ", at most " << cc.max_speed_over_v_break << " v_break = " << cc.max_speed_over_v_break * v_break << " m/s";
+  }
   log_ << "\n";
   TableWriter table = open_stage_table("compress.tsv", {"step", "time_s", "box_side_m", "phi", "compressive_pressure_Pa",
                                                         "compressive_pressure_virial_Pa", "face_speed_m_s", "contacts", "coordination",

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "dustagg/run/config_file.hpp"
+#include "dustagg/run/run_folder.hpp"
 #include "dustagg/io/error.hpp"
 #include "dustagg/measure/power_law_fit.hpp"
 #include "dustagg/protocol/compress.hpp"
@@ -245,24 +246,6 @@ bool in_shard(std::size_t shard_key, std::pair<int, int> shard) {
 
 namespace {
 
-// Whether a finished run's stretch stopped with its stress still at its maximum: its
-// summary's stretch.maximum_at_stop, or for a run finished before that flag, the same test
-// (stretch.hpp, maximum_at_stop) on its stress.csv windows and its config's stop_windows_below.
-bool stopped_at_maximum(const fs::path& run_dir, const nlohmann::json& summary) {
-  if (!summary.contains("stretch")) return false;
-  const nlohmann::json& st = summary["stretch"];
-  if (st.contains("maximum_at_stop")) return st["maximum_at_stop"].get<bool>();
-  std::ifstream csv(run_dir / "stress.csv");
-  if (!csv || !st.contains("window_at_max")) return false;
-  std::uint64_t lines = 0;
-  for (std::string line; std::getline(csv, line);) lines += !line.empty();
-  if (lines < 2) return false;
-  const toml::table cfg = toml::parse_file((run_dir / "config.toml").string());
-  const auto below = cfg["stretch"]["stop_windows_below"].value<std::int64_t>();
-  if (!below) return false;
-  const std::uint64_t windows = lines - 1;
-  return windows - 1 - st["window_at_max"].get<std::uint64_t>() < static_cast<std::uint64_t>(*below);
-}
 
 }  // namespace
 
@@ -283,7 +266,7 @@ std::size_t write_sweep_table(const SweepPlan& plan, const std::string& dir) {
     p.phi_init = j["phi_init"].get<double>();
     p.r0 = j["r0_m"].get<double>();
     p.gamma = j["gamma_J_m2"].get<double>();
-    if (stopped_at_maximum(summary.parent_path(), j)) ++p.lower_bounds;
+    if (stretch_stopped_at_maximum(summary.parent_path().string(), j)) ++p.lower_bounds;
   }
   std::ostringstream csv;
   csv << "point";
