@@ -126,7 +126,13 @@ void RunPipeline::stretch_stage() {
                          sim.filling_factor() <= sc.stop_phi_fraction * phi_start;
   estimate_to(extending ? sc.extend_phi_fraction : sc.stop_phi_fraction);
   log_ << "stretch: v_b = " << v_b << " m/s";
-  if (sc.boundary_speed_factor > 0) log_ << " (" << sc.boundary_speed_factor << " c_s,eff)";
+  if (sc.boundary_speed_factor > 0) {
+    const double law = sc.boundary_speed_factor * physics::effective_sound_speed(cfg_.protocol_material(), phi_start);
+    if (v_b < law)  // held to the cap
+      log_ << " (" << sc.max_speed_over_v_break << " v_break, under " << sc.boundary_speed_factor << " c_s,eff = " << law << " m/s)";
+    else
+      log_ << " (" << sc.boundary_speed_factor << " c_s,eff)";
+  }
   log_ << " from phi = " << phi_start;
   if (sc.dt_tc > 0) log_ << ", dt = " << sc.dt_tc << " t_c";
   log_ << ", windows of ";
