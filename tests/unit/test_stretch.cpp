@@ -48,30 +48,32 @@ Simulation stretched_chain(int M, double delta, double vb) {
 
 }  // namespace
 
-// The converged protocol's faces, compression and stretch, never pass 0.25 v_break. For ice at
-// 0.1 um the other rules keep them below it at every phi (0.20 v_break at most: c_s,eff(0.05)
-// for the compression, 0.1 c_s,eff(0.5) for v_b), so the cap changes nothing there; silicate's
-// faces are held to it from phi = 0.016 (compression) and phi_init = 0.16 (stretch) on.
-TEST(Protocol, TheConvergedFacesStayUnderAQuarterOfTheBreakingSpeed) {
+// The converged protocol's compression faces never pass 0.25 v_break, v_b never 0.1 v_break.
+// For ice at 0.1 um the compression's other rules keep its faces below 0.20 v_break at every
+// phi, so that cap changes nothing there, and v_b = 0.1 c_s,eff(phi_init) is held from
+// phi_init = 0.248 on; silicate's faces are held from phi = 0.016 and its v_b from phi_init
+// = 0.063 on.
+TEST(Protocol, TheConvergedFacesStayUnderTheirShareOfTheBreakingSpeed) {
   const ProtocolPreset p = protocol_preset("converged");
   CompressConfig cc = p.compress;
   cc.speed_phi_min = compression_speed_floor(0.01, cc.speed_phi_max);
   for (const physics::MaterialInputs& m : {physics::ice_preset(), physics::silicate_preset()}) {
     const double K = physics::effective_sound_speed(m, 1.0), v_break = physics::breaking_speed(m);
-    const double cap = kStaticBreakingSpeedFraction * v_break;
+    const double cap = kStaticCompressionSpeedOverVBreak * v_break, cap_b = kStaticStretchSpeedOverVBreak * v_break;
     const bool ice = m.name == "ice";
-    for (double phi : {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5}) {
+    for (double phi : {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.24, 0.25, 0.3, 0.5}) {
       const double law = cc.speed_factor * K * speed_law_filling_factor(cc, phi);
       EXPECT_EQ(compression_face_speed(cc, K, v_break, phi), ice ? law : std::min(law, cap)) << m.name << " phi " << phi;
       const double v_b = stretch_boundary_speed(p.stretch, m, phi);
       const double law_b = kStaticBoundarySpeedFactor * physics::effective_sound_speed(m, phi);
-      EXPECT_EQ(v_b, ice ? law_b : std::min(law_b, cap)) << m.name << " phi_init " << phi;
-      EXPECT_LE(v_b, cap);
+      EXPECT_EQ(v_b, std::min(law_b, cap_b)) << m.name << " phi_init " << phi;
+      if (ice && phi < 0.248) EXPECT_EQ(v_b, law_b) << "ice below phi_init 0.248 keeps 0.1 c_s,eff";
+      if (ice && phi > 0.249) EXPECT_EQ(v_b, cap_b) << "ice above phi_init 0.249 is held to the cap";
     }
   }
   const physics::MaterialInputs si = physics::silicate_preset();
-  EXPECT_EQ(stretch_boundary_speed(p.stretch, si, 0.5), kStaticBreakingSpeedFraction * physics::breaking_speed(si));
-  EXPECT_LT(stretch_boundary_speed(p.stretch, si, 0.1), kStaticBreakingSpeedFraction * physics::breaking_speed(si));
+  EXPECT_EQ(stretch_boundary_speed(p.stretch, si, 0.5), kStaticStretchSpeedOverVBreak * physics::breaking_speed(si));
+  EXPECT_LT(stretch_boundary_speed(p.stretch, si, 0.06), kStaticStretchSpeedOverVBreak * physics::breaking_speed(si));
   // A v_b given in m/s is the user's: not capped.
   StretchConfig given = p.stretch;
   given.boundary_speed_factor = 0.0;

@@ -19,12 +19,12 @@ ProtocolPreset protocol_preset(const std::string& name) {
     p.compress.speed_factor = 1.0;
     p.compress.speed_phi_max = kCompressionSpeedCapPhi;
     p.compress.dt_tc = 0.2;
-    p.compress.max_speed_over_v_break = kStaticBreakingSpeedFraction;
+    p.compress.max_speed_over_v_break = kStaticCompressionSpeedOverVBreak;
     p.compress.settle_steps = 10000;  // the same time as 20,000 steps of 0.1 t_c
     p.compress.average_steps = 1000;
     p.floor_from_lowest_target = true;
     p.stretch.boundary_speed_factor = kStaticBoundarySpeedFactor;
-    p.stretch.max_speed_over_v_break = kStaticBreakingSpeedFraction;
+    p.stretch.max_speed_over_v_break = kStaticStretchSpeedOverVBreak;
     p.stretch.dt_tc = 0.4;
     p.stretch.average_strain = 0.001;
     // Stop on a collapse, not a fluctuation: below stop_stress_fraction of the maximum for

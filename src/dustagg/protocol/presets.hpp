@@ -4,7 +4,8 @@
 //     (docs/validation.md, "The protocol"): the compression's faces at c_s,eff(phi) held
 //     within [phi_low/2, 0.05] (phi_low the lowest target it passes) at 0.2 t_c; the stretch
 //     at v_b = kStaticBoundarySpeedFactor c_s,eff(phi_init), 0.4 t_c, windows of 0.1% strain;
-//     the faces of both at most kStaticBreakingSpeedFraction v_break.
+//     the compression's faces at most kStaticCompressionSpeedOverVBreak v_break and v_b at
+//     most kStaticStretchSpeedOverVBreak v_break.
 //   "paper-2019": Tatsuuma et al. 2019 as printed: the compression at c_s,eff(phi), v_b =
 //     0.1 m/s, windows of 10,000 steps, 0.1 t_c throughout.
 #pragma once

@@ -59,12 +59,12 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
       warn(buf);
     }
     const double v_break = physics::breaking_speed(sim.settings().protocol_material());
-    if (v_b > kStaticBreakingSpeedFraction * v_break * (1.0 + 1e-9)) {
+    if (v_b > kStaticStretchSpeedOverVBreak * v_break * (1.0 + 1e-9)) {
       char buf[260];
       std::snprintf(buf, sizeof buf,
                     "v_b = %.3g m/s is %.2g of the breaking speed v_break = sqrt(2 E_break/m0) = %.3g m/s, above the %.2g "
                     "v_break measured to be static: the faces break contacts by their speed, the strength may be too low",
-                    v_b, v_b / v_break, v_break, kStaticBreakingSpeedFraction);
+                    v_b, v_b / v_break, v_break, kStaticStretchSpeedOverVBreak);
       warn(buf);
     }
     pr.ledger_at_start = sim.ledger();

@@ -22,7 +22,8 @@ struct StretchConfig {
   // If > 0, a v_b from boundary_speed_factor is at most this fraction of the breaking speed
   // v_break = sqrt(2 E_break/m0) (physics/material.hpp): where c_s,eff is high against
   // v_break (silicate, whose E_roll/E_break is 15 times ice's), a stretch at 0.1 c_s,eff(0.5)
-  // breaks the contacts by its speed (studies/static_stretch). A v_b given in m/s is not capped.
+  // = 0.79 v_break gives half the strength of one at 0.079 v_break (studies/static_stretch).
+  // A v_b given in m/s is not capped.
   double max_speed_over_v_break = 0.0;
   std::uint64_t average_steps = 10000;  // window of the stress average
   // If > 0, the window instead spans this strain at the start: average_steps =
@@ -135,14 +136,17 @@ struct StretchProgress {
 // (studies/static_stretch): the converged protocol's v_b, and the limit above which a stretch
 // warns.
 inline constexpr double kStaticBoundarySpeedFactor = 0.1;
-// The largest face speed, as a fraction of v_break, measured to press and pull an aggregate
-// statically: the converged protocol's cap on the compression's faces and on v_b, and the
-// limit above which a stretch warns (studies/static_stretch, dense silicate; ice at r0 =
-// 0.1 um moves at 0.20 v_break or slower under the other rules, so the cap leaves it alone).
-inline constexpr double kStaticBreakingSpeedFraction = 0.25;
+// The face speeds, as fractions of v_break, that the converged protocol holds the
+// compression's faces and v_b to (studies/static_stretch, "Dense silicate": silicate at
+// phi_init 0.5 loses 7-21% of its strength between v_b = 0.079 and 0.24 v_break, and a
+// compression at 0.79 v_break loses contacts). The compression's cap leaves ice at 0.1 um
+// alone (its faces stay below 0.20 v_break); the stretch's holds ice's v_b from phi_init
+// 0.248 on, where ice is static from 0.02 to 0.2 v_break. A stretch above its cap warns.
+inline constexpr double kStaticCompressionSpeedOverVBreak = 0.25;
+inline constexpr double kStaticStretchSpeedOverVBreak = 0.1;
 
 // Warns (through `warn`) when v_b is above kStaticBoundarySpeedFactor c_s,eff(phi_init) or
-// kStaticBreakingSpeedFraction v_break. `after_step`
+// kStaticStretchSpeedOverVBreak v_break. `after_step`
 // is called after every step with `progress` up to date and the stage's fraction (of the strain
 // to stop_phi_fraction phi_init, or once the stretch goes on past it, to extend_phi_fraction
 // phi_init); `on_extend` once, as it goes on past stop_phi_fraction phi_init, with the filling

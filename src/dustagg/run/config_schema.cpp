@@ -128,7 +128,7 @@ const std::vector<ConfigKey> kSchema = joined({{
      "v_b: speed of each x face (L_x = L0 + 2 v_b t); given, it replaces boundary_speed_factor"},
     {"stretch", "boundary_speed_factor", T::Number, "0.1 (paper-2019: none)", 0, 1, true, "", "",
      "v_b as a fraction of c_s,eff(phi_init)"},
-    {"stretch", "max_speed_over_v_break", T::Number, "0.25 (paper-2019: 0)", 0, 10, false, "v_break", "",
+    {"stretch", "max_speed_over_v_break", T::Number, "0.1 (paper-2019: 0)", 0, 10, false, "v_break", "",
      "a v_b from boundary_speed_factor is at most this fraction of the breaking speed v_break = sqrt(2 E_break/m0) "
      "(0: none)"},
     {"stretch", "average_steps", T::Integer, "none: average_strain (paper-2019: 10000)", 1, 1099511627776.0, false, "steps",
