@@ -45,6 +45,14 @@ class Material:
     def breaking_energy_J(self):         # E_break = 1.5426 F_c delta_c, equilibrium to breaking
         return 1.5426 * self.pull_off_force_N * self.critical_separation_m
 
+    @property
+    def mass_kg(self):                   # m0 = 4/3 pi r0^3 rho0
+        return 4.0 / 3.0 * math.pi * self.radius_m**3 * self.density_kg_m3
+
+    @property
+    def breaking_speed_m_s(self):        # v_break = sqrt(2 E_break/m0), the protocols' speed cap's unit
+        return math.sqrt(2.0 * self.breaking_energy_J / self.mass_kg)
+
     def rolling_energy_J(self, convention="paper"):
         """Energy to roll a monomer 90 degrees about its partner. "paper" (the default, as in
         the paper's Eq. 1 and in Kataoka et al. 2013's pressure): 12 pi^2 gamma R xi_crit =

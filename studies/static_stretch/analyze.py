@@ -9,8 +9,13 @@ number of stretch steps (the cost: a stretch to the same strain takes 1/f as man
 DIR/converged.csv: per material and phi_init, the slowest stretch measured, and the largest f
 whose seed-paired P_max lies within two standard errors (at least 5%) of the slowest one's at every f below
 it (the fastest stretch that is static within the seed scatter; empty where the slowest has one
-seed). DIR defaults to this folder."""
+seed). And DIR/dense_silicate.csv: the dense-silicate experiment (dense_silicate/run.sh), per
+compression (its faces' speed over v_break = sqrt(2 E_break/m0), the coordination and the
+pressure once settled at phi = 0.5) and per stretch of it (v_b over v_break, P_max and its
+ratio to the law). DIR defaults to this folder."""
+import csv
 import glob
+import gzip
 import json
 import math
 import os
@@ -88,6 +93,34 @@ def analyze(root):
 
 
 
+def dense_silicate(root):
+    """Rows of dense_silicate.csv from the kept compressions (c_*/compress.tsv.gz) and
+    stretches (s_<compression>_f<f>/summary.json)."""
+    mat = laws.SILICATE
+    v_break = mat.breaking_speed_m_s
+    law = laws.tensile_strength(mat, 0.5)
+    rows = []
+    for comp in sorted(glob.glob(os.path.join(root, "dense_silicate", "c_*")), reverse=True):
+        with gzip.open(os.path.join(comp, "compress.tsv.gz"), "rt") as fh:
+            windows = list(csv.DictReader(fh, delimiter="\t"))
+        moving = [w for w in windows if w["settling"] == "0" and float(w["phi"]) > 0.3]
+        face = max(float(w["face_speed_m_s"]) for w in moving)
+        settled = windows[-1]
+        name = os.path.basename(comp)[2:]
+        for path in sorted(glob.glob(os.path.join(root, "dense_silicate", f"s_{name}_f*", "summary.json")),
+                           key=lambda p: -float(p.rsplit("_f", 1)[1].split(os.sep)[0])):
+            with open(path) as fh:
+                s = json.load(fh)
+            v_b = s["stretch"]["boundary_speed_m_s"]
+            rows.append({"compression_face_speed_m_s": round(face, 5), "compression_over_v_break": round(face / v_break, 3),
+                         "coordination_settled": round(float(settled["coordination"]), 3),
+                         "pressure_settled_Pa": round(float(settled["compressive_pressure_Pa"]), 1),
+                         "f": s["stretch"]["boundary_speed_factor"], "v_b_m_s": round(v_b, 5),
+                         "v_b_over_v_break": round(v_b / v_break, 3), "P_max_Pa": round(s["tensile_strength_Pa"], 1),
+                         "ratio_to_law": round(s["tensile_strength_Pa"] / law, 3), "phi_at_max": round(s["phi_at_max"], 4)})
+    return rows
+
+
 def plot(table, png):
     import matplotlib
     matplotlib.use("Agg")
@@ -113,6 +146,9 @@ def main():
     table, verdicts = analyze(HERE)
     dustagg.write_csv(os.path.join(args.out, "convergence.csv"), table)
     dustagg.write_csv(os.path.join(args.out, "converged.csv"), verdicts)
+    dense = dense_silicate(HERE)
+    if dense:
+        dustagg.write_csv(os.path.join(args.out, "dense_silicate.csv"), dense)
     for v in verdicts:
         print(f"{v['material']:>16s} phi_init {v['phi_init']:<5} P_max/law {v['ratio_to_law_slowest']:.2f} at f = {v['slowest_f']} "
               f"({v['seeds_at_slowest']} seeds); static up to f = {v['static_up_to_f'] or 'undetermined'}")
