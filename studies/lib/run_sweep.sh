@@ -89,6 +89,8 @@ keep_finished() {
     done
     gzip -9nc "$newest" > "$KEEP/unfinished/$sub/$id/$(basename "$newest").gz"
   done
+  # The table and fit from every run finished so far (a binary from before --table skips it).
+  "$BIN" sweep "$SWEEP" -o "$OUT" --table > /dev/null 2>&1 || "${DUSTAGG:-build/dustagg}" sweep "$SWEEP" -o "$OUT" --table > /dev/null 2>&1 || true
   [ -f "$OUT/table.csv" ] && cp "$OUT/table.csv" "$OUT/fit.json" "$KEEP/"
   echo "$(basename "$KEEP"): $(ls -d "$KEEP"/runs/*/ 2>/dev/null | wc -l) finished runs kept in $KEEP/"
 }

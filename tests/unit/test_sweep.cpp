@@ -359,6 +359,13 @@ TEST(Sweep, ShardsMergeToTheUnshardedTable) {
   EXPECT_NE(partial, slurp(b / "out/table.csv"));
   EXPECT_EQ(slurp(a / "out/table.csv"), slurp(b / "out/table.csv"));
   EXPECT_EQ(slurp(a / "out/fit.json"), slurp(b / "out/fit.json"));
+  // --table rebuilds the table from the finished runs alone, running nothing.
+  fs::remove(b / "out/table.csv");
+  fs::remove(b / "out/fit.json");
+  ASSERT_EQ(run("sweep " + (b / "sweep.toml").string() + " -o " + (b / "out").string() + " --table"), 0);
+  EXPECT_EQ(slurp(a / "out/table.csv"), slurp(b / "out/table.csv"));
+  EXPECT_EQ(slurp(a / "out/fit.json"), slurp(b / "out/fit.json"));
+  EXPECT_NE(run("sweep " + (b / "sweep.toml").string() + " -o " + (b / "nowhere").string() + " --table"), 0);
   // The table feeds the strength model.
   EXPECT_EQ(run("model strength --material ice --phi 0.1 --fit " + (b / "out/table.csv").string()), 0);
 }

@@ -1,10 +1,10 @@
-// `dustagg sweep SWEEP.toml -o DIR [-j J] [--shard K/M] [--status]`: runs every point x seed
+// `dustagg sweep SWEEP.toml -o DIR [-j J] [--shard K/M] [--status | --table]`: runs every point x seed
 // as a separate `dustagg run` process into DIR/runs/<id>/, J at a time; a run with a
 // summary.json is complete and not redone, so a killed sweep resumes where it stopped. With
 // share_compression, a seed's compression runs only while one of its runs is still to do,
 // and those runs start as soon as it is done. Then DIR/table.csv and DIR/fit.json are
 // rebuilt from every finished run (shards on a shared disk merge there). --status lists what
-// is finished and what is left, and runs nothing.
+// is finished and what is left, and runs nothing; --table only rebuilds the table and fit.
 // SIGINT or SIGTERM to the sweep is passed on to its runs, which write a checkpoint and stop;
 // the sweep starts nothing new, waits for them and exits with 128 + signal.
 #include <fcntl.h>
@@ -245,8 +245,19 @@ BatchOutcome run_jobs(const std::vector<Job>& jobs_in_order, int jobs, const fs:
 }  // namespace
 
 int run_sweep(const std::string& sweep_file, const std::string& out_dir, int jobs, const std::string& shard_text,
-              bool status_only) {
+              bool status_only, bool table_only) {
   const SweepPlan plan = plan_sweep(sweep_file);
+  auto write_table = [&] {
+    const std::size_t missing = write_sweep_table(plan, out_dir);
+    std::cout << "sweep: wrote " << out_dir << "/table.csv and fit.json (" << plan.runs.size() - missing << " of "
+              << plan.runs.size() << " runs in the table)\n";
+  };
+  if (table_only) {  // from the runs finished so far, running nothing
+    if (!fs::is_directory(fs::path(out_dir) / "runs"))
+      throw InputError(out_dir + ": no runs/ folder: not the output folder of this sweep (nothing to tabulate)");
+    write_table();
+    return 0;
+  }
   const auto shard = shard_text.empty() ? std::pair{1, 1} : parse_shard(shard_text);
   const fs::path runs_dir = fs::path(out_dir) / "runs", comp_dir = fs::path(out_dir) / "compressions";
   if (!status_only) fs::create_directories(runs_dir);
@@ -293,9 +304,7 @@ int run_sweep(const std::string& sweep_file, const std::string& out_dir, int job
   catch_stop_signals();
   SweepProgress progress(done_before, done_before + todo);
   const BatchOutcome outcome = run_jobs(queue, jobs, comp_dir, progress);
-  const std::size_t missing = write_sweep_table(plan, out_dir);
-  std::cout << "sweep: wrote " << out_dir << "/table.csv and fit.json (" << plan.runs.size() - missing << " of "
-            << plan.runs.size() << " runs in the table)\n";
+  write_table();
   if (outcome.failed) throw std::runtime_error(std::to_string(outcome.failed) + " run(s) failed");
   if (const int sig = g_sweep_stop.load())
     throw StoppedBySignal(sig, "sweep stopped by signal " + std::to_string(sig) + " (" + std::to_string(outcome.interrupted) +
@@ -304,7 +313,7 @@ int run_sweep(const std::string& sweep_file, const std::string& out_dir, int job
 }
 
 void register_sweep(CLI::App& app) {
-  struct Opts { std::string file, out, shard; int jobs = 1; bool status = false; };
+  struct Opts { std::string file, out, shard; int jobs = 1; bool status = false, table = false; };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("sweep", "run a grid of configs x seeds in parallel, resumable, and tabulate P_max");
   cmd->add_option("sweep", o->file, "sweep file (TOML: base, seeds, [grid])")->required();
@@ -313,7 +322,9 @@ void register_sweep(CLI::App& app) {
   cmd->add_option("--shard", o->shard, "run only slice K of M (K/M, 1-based), or slurm: the Slurm array task's slice");
   cmd->add_flag("--status", o->status,
                 "list every compression and run with its state (finished, checkpointed, begun, to do) and run nothing");
-  cmd->callback([o] { run_sweep(o->file, o->out, o->jobs, o->shard, o->status); });
+  cmd->add_flag("--table", o->table, "rebuild table.csv and fit.json from the runs finished so far and run nothing")
+      ->excludes("--status");
+  cmd->callback([o] { run_sweep(o->file, o->out, o->jobs, o->shard, o->status, o->table); });
 }
 
 }  // namespace dustagg::app
