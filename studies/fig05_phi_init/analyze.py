@@ -9,7 +9,11 @@ whether the stretch stopped with its stress still at its maximum), DIR/fig05.csv
 phi_init: seeds, mean, sd, ratio to the paper's law) and DIR/fig05_fit.json (beta and C over
 the true maxima, per seed and over the point means; the fit over every point beside it);
 DIR defaults to this folder. A stretch that stopped with its maximum among its last
-stop_windows_below windows gives a lower bound, not a strength, and is left out of the fit."""
+stop_windows_below windows gives a lower bound, not a strength, and is left out of the fit.
+And DIR/fig05_v_b.csv: the same aggregates at phi_init 0.3 and 0.5 stretched at v_b = 0.1
+c_s,eff(phi_init) (runs_v_b_0.1cs/, the default before v_b was held to 0.1 v_break, 0.12 and
+0.20 v_break there) beside the default's runs, seed by seed."""
+import glob
 import json
 import os
 import statistics
@@ -84,6 +88,26 @@ def fits(runs, points):
     return out
 
 
+def v_b_rows(runs):
+    """Per phi_init and seed: P_max at v_b = 0.1 c_s,eff (runs_v_b_0.1cs/) and by the default."""
+    default = {(r["phi_init"], r["seed"]): r for r in runs}
+    rows = []
+    for path in sorted(glob.glob(os.path.join(HERE, "runs_v_b_0.1cs", "*", "summary.json"))):
+        run = dustagg.read_run(os.path.dirname(path))
+        seed = int(os.path.basename(run.path).split("_s")[-1])
+        key = (round(run.phi_init, 6), seed)
+        if key not in default:
+            continue
+        d = dustagg.read_run(os.path.join(HERE, "runs", default[key]["run"]))
+        rows.append({"phi_init": key[0], "seed": seed,
+                     "v_b_fast_m_s": round(run.summary["stretch"]["boundary_speed_m_s"], 5),
+                     "P_max_fast_Pa": round(run.tensile_strength, 1),
+                     "v_b_default_m_s": round(d.summary["stretch"]["boundary_speed_m_s"], 5),
+                     "P_max_default_Pa": round(d.tensile_strength, 1),
+                     "default_over_fast": round(d.tensile_strength / run.tensile_strength, 4)})
+    return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
+
+
 def plot(png, runs, points, f):
     import matplotlib
     matplotlib.use("Agg")
@@ -118,6 +142,12 @@ def main():
     f = fits(runs, points)
     dustagg.write_csv(os.path.join(args.out, "fig05_runs.csv"), runs)
     dustagg.write_csv(os.path.join(args.out, "fig05.csv"), points)
+    checks = v_b_rows(runs)
+    if checks:
+        dustagg.write_csv(os.path.join(args.out, "fig05_v_b.csv"), checks)
+        for phi in sorted({r["phi_init"] for r in checks}):
+            q = [r["default_over_fast"] for r in checks if r["phi_init"] == phi]
+            print(f"phi_init {phi}: P_max at the default v_b over at 0.1 c_s,eff: {statistics.mean(q):.3f} ({len(q)} seeds)")
     with open(os.path.join(args.out, "fig05_fit.json"), "w") as fh:
         json.dump(f, fh, indent=2)
         fh.write("\n")
