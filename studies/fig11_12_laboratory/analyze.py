@@ -1,8 +1,9 @@
 """Figs. 11 and 12 of Tatsuuma et al. 2019: the tensile-strength law and our static runs beside
 laboratory tensile strengths, silicate (Fig. 11) and ice (Fig. 12). The simulations are
-studies/static_stretch's (N = 4096, the default v_b = 0.1 c_s,eff) and this study's own
-silicate runs by the default protocol at phi_init 0.1-0.5 (silicate/, `run.sh`), the laws
-python/dustagg/laws.py's.
+studies/static_stretch's (N = 4096, v_b = 0.1 c_s,eff, compressed and stretched without the
+v_break cap) and this study's own silicate runs by the default protocol at phi_init 0.1-0.5
+(silicate/, `run.sh`: v_b at most 0.1 v_break, and the same aggregates stretched with v_b at
+most 0.25 v_break), the laws python/dustagg/laws.py's.
 
     /usr/bin/python3 studies/fig11_12_laboratory/analyze.py [--out DIR] [--png FILE]
 
@@ -21,7 +22,9 @@ import dustagg  # noqa: E402
 from dustagg import laws  # noqa: E402
 
 STATIC = os.path.join(HERE, "..", "static_stretch", "convergence.csv")
-DEFAULT_F = 0.1  # v_b / c_s,eff(phi_init): the default protocol's stretch
+STATIC_F = 0.1  # v_b / c_s,eff(phi_init) of the static-stretch runs drawn
+DEFAULT_CAP = 0.1  # the default protocol's v_b at most this v_break
+FAST_CAP = 0.25    # the faster stretch of the same aggregates
 
 # Laboratory tensile strengths as the papers' abstracts give them: ranges, not points.
 LAB_SILICATE = [
@@ -43,20 +46,23 @@ ICE_TO_GUNDLACH = (0.19 / laws.ICE.surface_energy_J_m2) * (laws.ICE.radius_m / 2
 
 
 def static_runs(material):
-    """Our default-protocol (f = 0.1) P_max per phi_init: (phi, mean, sd, n)."""
+    """The static-stretch study's P_max at f = 0.1 per phi_init: (phi, mean, sd, n)."""
     with open(STATIC) as f:
-        rows = [r for r in csv.DictReader(f) if r["material"] == material and float(r["f"]) == DEFAULT_F]
+        rows = [r for r in csv.DictReader(f) if r["material"] == material and float(r["f"]) == STATIC_F]
     return [(float(r["phi_init"]), float(r["P_max_mean_Pa"]), float(r["P_max_sd_Pa"] or "nan"), int(r["n"])) for r in rows]
 
 
-def default_protocol_runs():
-    """This study's own silicate runs by the default protocol (silicate/runs, where the sweep
-    has kept any): (phi, mean, sd, n) per phi_init."""
+def default_protocol_runs(cap=DEFAULT_CAP):
+    """This study's own silicate runs by the default protocol whose v_b was held to at most
+    `cap` v_break (silicate/runs, where the sweep has kept any): (phi, mean, sd, n) per
+    phi_init."""
     by_phi = {}
     path = os.path.join(HERE, "silicate")
     if not os.path.isdir(os.path.join(path, "runs")):
         return []
     for run in dustagg.read_sweep(path).runs():
+        if run.config["stretch"].get("max_speed_over_v_break") != cap:
+            continue
         by_phi.setdefault(round(run.phi_init, 6), []).append(run.tensile_strength)
     out = []
     for phi, p in sorted(by_phi.items()):
@@ -77,8 +83,9 @@ def fig11_rows():
                          "measured_Pa": f"{lab['P_lo_Pa']:.0f}-{lab['P_hi_Pa']:.0f}",
                          "law_Pa": f"{lo:.0f}-{hi:.0f}",
                          "measured_over_law": f"{lab['P_lo_Pa'] / hi:.2g}-{lab['P_hi_Pa'] / lo:.2g}"})
-    for what, runs in (("this code, silicate, N = 4096", static_runs("silicate")),
-                       ("this code, silicate, default protocol, N = 4096", default_protocol_runs())):
+    for what, runs in (("this code, silicate, N = 4096, no v_break cap", static_runs("silicate")),
+                       ("this code, silicate, default protocol, N = 4096", default_protocol_runs()),
+                       (f"this code, silicate, default but v_b <= {FAST_CAP} v_break", default_protocol_runs(FAST_CAP))):
         for phi, mean, sd, n in runs:
             law = laws.tensile_strength(laws.SILICATE, phi)
             rows.append({"what": f"{what}, {n} seed(s)", "gamma_J_m2": 0.02,
@@ -121,11 +128,13 @@ def plot(png):
                                   label=f"{lab['source']} (range)"))
     runs = static_runs("silicate")
     a.errorbar([r[0] for r in runs], [r[1] for r in runs], yerr=[0 if r[2] != r[2] else r[2] for r in runs],
-               fmt="o", color="k", label="this code, silicate r0 = 0.6 um, N = 4096")
-    own = default_protocol_runs()
-    if own:
-        a.errorbar([r[0] for r in own], [r[1] for r in own], yerr=[0 if r[2] != r[2] else r[2] for r in own],
-                   fmt="s", color="k", mfc="none", label="this code, the default protocol, N = 4096")
+               fmt="o", color="grey", label="this code, r0 = 0.6 um, N = 4096, f = 0.1 without the v_break cap")
+    for cap, fmt, label in ((DEFAULT_CAP, "s", "this code, the default protocol, N = 4096"),
+                            (FAST_CAP, "D", f"the same aggregates, v_b at most {FAST_CAP} v_break")):
+        own = default_protocol_runs(cap)
+        if own:
+            a.errorbar([r[0] for r in own], [r[1] for r in own], yerr=[0 if r[2] != r[2] else r[2] for r in own],
+                       fmt=fmt, color="k", mfc="none", label=label)
     a.set_xscale("log")
     a.set_yscale("log")
     a.set_xlabel("phi_init")

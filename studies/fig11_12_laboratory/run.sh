@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fig. 11's silicate runs (about 40 min of one core; resumable: finished runs are kept in
+# Fig. 11's silicate runs (about 1.5 h of one core; resumable: finished runs are kept in
 # studies/fig11_12_laboratory/silicate/), then the analysis.
 #   bash studies/fig11_12_laboratory/run.sh [JOBS]
 set -euo pipefail
