@@ -160,39 +160,35 @@ double stretch_start_filling_factor(const RunConfig& cfg) {
 std::string what_added_keys_change(const RunConfig& cfg, const std::vector<std::string>& keys, bool stretch_stopped_at_max) {
   const physics::MaterialInputs& m = cfg.protocol_material();
   const double v_break = physics::breaking_speed(m);
-  char buf[320];
+  // "" where the run's fastest face speed stays within the cap `section` now sets.
+  auto slowed = [&](const char* faces, double fastest_m_s, const char* section, double fraction) -> std::string {
+    const double cap = fraction * v_break;
+    if (fastest_m_s <= cap) return "";
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "%s %.3g m/s, where this configuration holds them to %s max_speed_over_v_break v_break = %.3g m/s",
+                  faces, fastest_m_s, section, cap);
+    return buf;
+  };
   for (const std::string& k : keys) {
+    std::string change;
     if (k == "[stretch] extend_phi_fraction" && stretch_stopped_at_max)
-      return "its stretch stopped at stop_phi_fraction with the stress still at its maximum, where this configuration "
-             "stretches on (extend_phi_fraction)";
+      change = "its stretch stopped at stop_phi_fraction with the stress still at its maximum, where this configuration "
+               "stretches on (extend_phi_fraction)";
     if (k == "[compress] max_speed_over_v_break") {
       CompressConfig uncapped = *cfg.compress;
       uncapped.max_speed_over_v_break = 0.0;
       // The speed law grows with phi, so its fastest is at the target.
-      const double fastest = compression_face_speed(uncapped, physics::effective_sound_speed(m, 1.0), v_break,
-                                                    uncapped.target_filling_factor);
-      const double cap = cfg.compress->max_speed_over_v_break * v_break;
-      if (fastest > cap) {
-        std::snprintf(buf, sizeof buf,
-                      "its compression's faces moved at up to %.3g m/s, where this configuration holds them to "
-                      "[compress] max_speed_over_v_break v_break = %.3g m/s",
-                      fastest, cap);
-        return buf;
-      }
+      change = slowed("its compression's faces moved at up to",
+                      compression_face_speed(uncapped, physics::effective_sound_speed(m, 1.0), v_break, uncapped.target_filling_factor),
+                      "[compress]", cfg.compress->max_speed_over_v_break);
     }
     if (k == "[stretch] max_speed_over_v_break") {
       StretchConfig uncapped = *cfg.stretch;
       uncapped.max_speed_over_v_break = 0.0;
-      const double phi_init = stretch_start_filling_factor(cfg);
-      const double v_b = stretch_boundary_speed(uncapped, m, phi_init), cap = cfg.stretch->max_speed_over_v_break * v_break;
-      if (v_b > cap) {
-        std::snprintf(buf, sizeof buf,
-                      "its stretch moved the faces at v_b = %.3g m/s, where this configuration holds them to "
-                      "[stretch] max_speed_over_v_break v_break = %.3g m/s",
-                      v_b, cap);
-        return buf;
-      }
+      change = slowed("its stretch moved the faces at v_b =", stretch_boundary_speed(uncapped, m, stretch_start_filling_factor(cfg)),
+                      "[stretch]", cfg.stretch->max_speed_over_v_break);
     }
+    if (!change.empty()) return change;
   }
   return "";
 }
