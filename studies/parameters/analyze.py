@@ -1,4 +1,4 @@
-"""The parameter study's analysis: P_max at phi_init = 0.1 (and 0.2, 0.3 for gamma and
+"""The parameter study's analysis: P_max at phi_init = 0.1 (and 0.2, 0.3 for gamma, r0 and
 xi_crit; N = 4096, three seeds, the default protocol) against one input at a time, from the summary.json of every kept run
 (<sweep>/runs/*/summary.json), beside the paper's law 0.12 F_c/r0^2 phi_init^1.8 (which
 scales as gamma/r0 and does not depend on xi_crit, k_n or N).
@@ -31,6 +31,7 @@ SWEEPS = {
     "n": ("N", lambda s, c: s["N"], 4096),
     "n_large": ("N", lambda s, c: s["N"], 4096),
     "gamma_phi": ("gamma [J/m^2]", lambda s, c: s["gamma_J_m2"], 0.1),
+    "r0_phi": ("r0 [m]", lambda s, c: s["r0_m"], 1e-7),
     "xi_phi": ("xi_crit [m]", lambda s, c: s["xi_crit_m"], 8e-10),
 }
 
