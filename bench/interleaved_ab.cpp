@@ -12,7 +12,9 @@
 // (1 thread against 2), "scaling" (below), "balance" (2 threads, the even split against the
 // balancer's), "region" (2 threads, two parallel regions a step against one), "halo" (2
 // threads, other threads' monomers read in place and the shared ones gathered by an even
-// split, against the halo copy and the owners' gather), "batch"
+// split, against the halo copy and the owners' gather), "ahead" (2 threads, the barrier
+// between the drift and the pass in every step, against the pass after each thread's own
+// drift where the look-ahead allows it), "batch"
 // (batch_contact_pass off against on), "prefetch" (the second monomers' prefetch never
 // against always; the other variants use the default). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
@@ -59,10 +61,14 @@ struct Variant {
   bool one_region = EngineTuning{}.one_region_per_step;
   bool halo = EngineTuning{}.halo_copy;
   bool owner_gathers = EngineTuning{}.owner_gathers;
+  bool after_own_drift = EngineTuning{}.pass_after_own_drift;
+  int id = 0;  // 0: A, 1: B
 };
 
-// The threads' split each copy's balanced turns ended with: its next balanced turn goes on
-// from there (its turns without the balancer run the even split).
+// The threads' split each variant's balanced turns ended with: its next balanced turn goes
+// on from there, whichever copy runs it (both step the same trajectory), so that two
+// variants which balance towards different splits do not undo each other's (turns without
+// the balancer run the even split).
 std::vector<double> balanced_split[2];
 
 Simulation load(int n, const SimulationSettings& s) {
@@ -80,10 +86,10 @@ Simulation load(int n, const SimulationSettings& s) {
   return sim;
 }
 
-double seconds_for(Simulation& sim, int copy, int steps, const Variant& v) {
+double seconds_for(Simulation& sim, int steps, const Variant& v) {
   omp_set_num_threads(v.threads);
-  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region, v.halo, v.owner_gathers);
-  sim.set_thread_shares(v.balance ? balanced_split[copy] : std::vector<double>{});
+  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region, v.halo, v.owner_gathers, v.after_own_drift);
+  sim.set_thread_shares(v.balance ? balanced_split[v.id] : std::vector<double>{});
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
   for (int k = 0; k < steps; ++k) {
@@ -91,7 +97,7 @@ double seconds_for(Simulation& sim, int copy, int steps, const Variant& v) {
     sink += sim.stress()[0];  // the stretch records P_x every step
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (v.balance) balanced_split[copy] = sim.thread_shares();
+  if (v.balance) balanced_split[v.id] = sim.thread_shares();
   return sink == sink ? seconds : -seconds;  // (keeps the stress from being optimised away)
 }
 
@@ -105,7 +111,7 @@ double seconds_for_both_alone(Simulation (&sims)[2], int steps, const Variant& o
   {
     const int c = omp_get_thread_num();
     if (c == 0) team = omp_get_num_threads();
-    if (omp_get_num_threads() == 2) sink += seconds_for(sims[c], c, steps, one_thread);  // sets this thread's own count to 1
+    if (omp_get_num_threads() == 2) sink += seconds_for(sims[c], steps, one_thread);  // sets this thread's own count to 1
   }
   if (team != 2) {
     std::fprintf(stderr, "dustagg_ab scaling: needs a team of two threads (OpenMP gave %d)\n", team);
@@ -153,8 +159,8 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
   for (int r = 0; r < rounds; ++r) {
     // The order within a round turns over every round, so that no kind always follows another.
     double t_one = 0.0, t_two = 0.0, t_both = 0.0;
-    auto singles = [&] { for (int c = 0; c < 2; ++c) t_one += seconds_for(sims[c], c, steps, one); };
-    auto pairs = [&] { for (int c = 0; c < 2; ++c) t_two += seconds_for(sims[c], c, steps, two); };
+    auto singles = [&] { for (int c = 0; c < 2; ++c) t_one += seconds_for(sims[c], steps, one); };
+    auto pairs = [&] { for (int c = 0; c < 2; ++c) t_two += seconds_for(sims[c], steps, two); };
     if (r % 2 == 0) { singles(); pairs(); t_both = seconds_for_both_alone(sims, steps, one); }
     else { t_both = seconds_for_both_alone(sims, steps, one); pairs(); singles(); }
     total_one += t_one;
@@ -183,7 +189,7 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|halo|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|halo|ahead|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -195,6 +201,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   Variant a, b;
+  b.id = 1;
   const bool scaling = variant == "scaling";
   if (variant == "threads" || scaling) {
     b.threads = 2;
@@ -210,11 +217,14 @@ int main(int argc, char** argv) {
   } else if (variant == "halo") {
     a.threads = b.threads = 2;
     a.halo = a.owner_gathers = false;
+  } else if (variant == "ahead") {
+    a.threads = b.threads = 2;
+    a.after_own_drift = false;
   } else if (variant == "prefetch") {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, halo, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, halo, ahead, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::aggregate_settings();
@@ -224,7 +234,7 @@ int main(int argc, char** argv) {
   // next: the two copies' arrays lie at different addresses, which by itself moves the speed
   // by a few per cent, and the swap cancels that.
   Simulation sims[2] = {load(n, s), load(n, s)};
-  for (int c = 0; c < 2; ++c) seconds_for(sims[c], c, 200, a);  // past the first snap-in transient
+  for (int c = 0; c < 2; ++c) seconds_for(sims[c], 200, a);  // past the first snap-in transient
 
   if (scaling) return report_scaling(sims, n, turns, steps, a, b);
 
@@ -238,11 +248,11 @@ int main(int argc, char** argv) {
     const bool a_first = (t / 2) % 2 == 0;
     double ta, tb;
     if (a_first) {
-      ta = seconds_for(sims[copy_a], copy_a, steps, a);
-      tb = seconds_for(sims[1 - copy_a], 1 - copy_a, steps, b);
+      ta = seconds_for(sims[copy_a], steps, a);
+      tb = seconds_for(sims[1 - copy_a], steps, b);
     } else {
-      tb = seconds_for(sims[1 - copy_a], 1 - copy_a, steps, b);
-      ta = seconds_for(sims[copy_a], copy_a, steps, a);
+      tb = seconds_for(sims[1 - copy_a], steps, b);
+      ta = seconds_for(sims[copy_a], steps, a);
     }
     total_a += ta;
     total_b += tb;

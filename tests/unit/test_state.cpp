@@ -99,6 +99,43 @@ TEST(State, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
+// A step whose displacements the step before bounds within the skin runs each thread's pass
+// right after its own drift, the halo entries written ahead of the drift; the stress read
+// every step (as a stretch reads it), the box's faces moving and monomers crossing them. The same bits as one thread
+// and as the barrier in every step, and most steps take that path.
+TEST(State, APassRightAfterEachThreadsOwnDriftGivesTheSameBits) {
+  const int before = omp_get_max_threads();
+  auto run = [](int threads, bool after_own_drift) {
+    omp_set_num_threads(threads);
+    Simulation sim = fixtures::stretched_cluster(700, 21);
+    // Across the faces in x and z, so that monomers, shared ones among them, cross them.
+    for (auto& x : sim.mutable_particles().x) x += 0.5 * Vec3{sim.box().length().x, 0, sim.box().length().z};
+    sim.refresh();
+    sim.set_result_neutral_options(true, EngineTuning{}.prefetch_second_monomers_from, true, true, true, true, after_own_drift);
+    double stress_sum = 0.0;
+    for (int s = 0; s < 300; ++s) {
+      sim.step();
+      stress_sum += sim.stress()[0];
+    }
+    return std::pair{std::move(sim), stress_sum};
+  };
+  auto [one, one_stress] = run(1, true);
+  EXPECT_EQ(one.timings().steps_after_own_drift, 0u);  // one thread has no barrier to skip
+  for (int threads : {2, 3}) {
+    for (bool after_own_drift : {false, true}) {
+      auto [many, many_stress] = run(threads, after_own_drift);
+      expect_identical(one.capture(), many.capture());
+      EXPECT_TRUE(same_bits(one_stress, many_stress)) << threads;
+      if (after_own_drift)
+        EXPECT_GT(many.timings().steps_after_own_drift, 200u) << threads << " threads";
+      else
+        EXPECT_EQ(many.timings().steps_after_own_drift, 0u);
+    }
+  }
+  omp_set_num_threads(before);
+  ASSERT_GT(one.neighbor_list().build_count(), 1u);  // the look-ahead also meets a rebuilt list
+}
+
 // How the threads split the pairs never changes a result: splits imposed in turn every few
 // steps, from even to all on one thread, give the one-thread run's bits; and the balancer,
 // whose split follows the clock, does too, with the step's parts in one parallel region (the

@@ -326,6 +326,10 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
   const bool time_threads = timed && threads > 1;
   if (timed && timings_.thread_busy_s.size() < static_cast<std::size_t>(threads)) timings_.thread_busy_s.resize(static_cast<std::size_t>(threads), 0.0);
   if (timed) pass_busy_s_.assign(static_cast<std::size_t>(threads), 0.0);
+  if (kick_dt != 0.0) {
+    pass_max_v2_.assign(static_cast<std::size_t>(threads), ThreadMax{});
+    gather_max_v2_.assign(static_cast<std::size_t>(threads), ThreadMax{});
+  }
   if (balance) {
     if (pass_pairs_.size() != static_cast<std::size_t>(threads)) {
       pass_speed_.assign(static_cast<std::size_t>(threads * kBalanceEvery), 0.0);
@@ -391,6 +395,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   const bool prefetch = p_.size() >= settings_.tuning.prefetch_second_monomers_from;
   // Second monomers from here on belong to later threads: the batch reads them from the halo.
   const std::uint32_t remote_from = use_halo ? static_cast<std::uint32_t>(i_last) : UINT32_MAX;
+  NextDriftSpeeds next_speeds;  // of this thread's monomers, for the look-ahead
   std::size_t slot_cursor = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t)] : 0;
   const std::size_t slot_end = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t) + 1] : 0;
   for (std::size_t b = b_first; b < b_last; ++b) {
@@ -527,20 +532,29 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     // The block's own monomers now have all their pairs (the list pairs i < j, so every
     // pair of a monomer lies in its block or an earlier one of this thread, unless it is
     // shared): their closing half kick, while their data are still in the cache.
+    // And the speed of each one's next drift, for the look-ahead (step()).
     if (kick_dt != 0.0)
       for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
         if (any_shared && shared_[i]) continue;
-        p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
-        p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
+        const Vec3 kick = p_.force[i] * (kick_dt * inv_mass_[i]);
+        const Vec3 spin_kick = p_.torque[i] * (kick_dt * inv_inertia_[i]);
+        p_.v[i] += kick;
+        p_.omega[i] += spin_kick;
+        next_speeds.add(p_.v[i] + kick, p_.omega[i] + spin_kick);
       }
   }
-  const double seconds = balance || time_threads ? omp_get_wtime() - t_start : 0.0;
+  if (kick_dt != 0.0) pass_max_v2_[static_cast<std::size_t>(t)].v2 = next_speeds.max_v2();
+  const double t_end = balance || time_threads ? omp_get_wtime() : 0.0;
+  const double seconds = t_end - t_start;
   if (time_threads) pass_busy_s_[static_cast<std::size_t>(t)] = seconds;
   if (balance) {
     const std::size_t pairs_done = block_begin_[b_last] - block_begin_[b_first];
     pass_pairs_[static_cast<std::size_t>(t)] = pairs_done;
+    // Where the pass followed this thread's drift without a barrier, the two together are
+    // what the split balances: the time since its drift began.
+    const double balanced_s = plan.after_own_drift ? t_end - drift_began_s_[static_cast<std::size_t>(t)].s : seconds;
     pass_speed_[static_cast<std::size_t>(passes_since_balance_ * threads + t)] =
-        seconds > 0.0 ? static_cast<double>(pairs_done) / seconds : 0.0;
+        balanced_s > 0.0 ? static_cast<double>(pairs_done) / balanced_s : 0.0;
   }
 }
 
@@ -550,18 +564,21 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
 // stands for (owner_gathers: the thread that drifts them next writes them), else an even
 // share of them by count.
 void Simulation::gather_shared(const PassPlan& plan, int member, int team) {
+  NextDriftSpeeds max_v2;
   if (plan.owner_gathers) {
     for (int t = member; t < plan.threads; t += team)
-      gather_shared_range(plan, shared_of_thread_[static_cast<std::size_t>(t)], shared_of_thread_[static_cast<std::size_t>(t) + 1]);
-    return;
+      gather_shared_range(plan, shared_of_thread_[static_cast<std::size_t>(t)], shared_of_thread_[static_cast<std::size_t>(t) + 1],
+                          max_v2);
+  } else {
+    const std::size_t n_shared = shared_particles_.size();
+    gather_shared_range(plan, n_shared * static_cast<std::size_t>(member) / static_cast<std::size_t>(team),
+                        n_shared * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(team), max_v2);
   }
-  const std::size_t n_shared = shared_particles_.size();
-  gather_shared_range(plan, n_shared * static_cast<std::size_t>(member) / static_cast<std::size_t>(team),
-                      n_shared * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(team));
+  if (plan.kick_dt != 0.0) gather_max_v2_[static_cast<std::size_t>(member)].v2 = max_v2.max_v2();
 }
 
 // The gather and the half kick of shared_particles_[s_first, s_last).
-void Simulation::gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last) {
+void Simulation::gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last, NextDriftSpeeds& max_v2) {
   const double kick_dt = plan.kick_dt;
   constexpr std::size_t kAhead = 4;  // the slots of the particle kAhead on, which another core may have written
   for (std::size_t s = s_first; s < s_last; ++s) {
@@ -584,8 +601,11 @@ void Simulation::gather_shared_range(const PassPlan& plan, std::size_t s_first, 
     p_.force[i] = f;
     p_.torque[i] = t;
     if (kick_dt != 0.0) {
-      p_.v[i] += f * (kick_dt * inv_mass_[i]);
-      p_.omega[i] += t * (kick_dt * inv_inertia_[i]);
+      const Vec3 kick = f * (kick_dt * inv_mass_[i]);
+      const Vec3 spin_kick = t * (kick_dt * inv_inertia_[i]);
+      p_.v[i] += kick;
+      p_.omega[i] += spin_kick;
+      max_v2.add(p_.v[i] + kick, p_.omega[i] + spin_kick);
     }
   }
 }
@@ -605,6 +625,15 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
     timings_.slowest_thread_busy_s += slowest;
     timings_.contact_pass_s += (any_shared ? t_gather : t_end) - timed_from;
     if (any_shared) timings_.shared_gather_s += t_end - t_gather;
+  }
+
+  // The look-ahead's speed: the largest over every thread's monomers.
+  if (plan.kick_dt != 0.0) {
+    auto keep_nan_max = [](double a, double b) { return b > a || b != b ? b : a; };  // a NaN stays
+    lookahead_max_v2_ = 0.0;
+    for (const ThreadMax& m : pass_max_v2_) lookahead_max_v2_ = keep_nan_max(lookahead_max_v2_, m.v2);
+    for (const ThreadMax& m : gather_max_v2_) lookahead_max_v2_ = keep_nan_max(lookahead_max_v2_, m.v2);
+    lookahead_kick_dt_ = plan.kick_dt;
   }
 
   // Phase 3: the block sums, in block order (a few dozen blocks: not timed).
@@ -642,6 +671,20 @@ void Simulation::fill_halo_of(int t) {
   for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < s_last; ++s) {
     const std::uint32_t i = shared_particles_[s];
     halo_[s] = {p_.x[i], p_.v[i], p_.omega[i]};
+  }
+}
+
+void Simulation::fill_halo_ahead_of(int t, double half_dt, double dt) {
+  const std::size_t s_last = shared_of_thread_[static_cast<std::size_t>(t) + 1];
+  for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < s_last; ++s) {
+    const std::uint32_t i = shared_particles_[s];
+    // kick_and_drift's operations (simulation.cpp), then PeriodicBox::wrap as the drift's remap.
+    Vec3 v = p_.v[i], omega = p_.omega[i], x = p_.x[i];
+    v += p_.force[i] * (half_dt * inv_mass_[i]);
+    omega += p_.torque[i] * (half_dt * inv_inertia_[i]);
+    x += v * dt;
+    box_.wrap(x, v);
+    halo_[s] = {x, v, omega};
   }
 }
 

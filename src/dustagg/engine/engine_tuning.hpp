@@ -41,6 +41,10 @@ struct EngineTuning {
   // region's start and end cost more than a barrier (bench/sync_costs.cpp). A step that
   // rebuilds the neighbour list leaves the region after the drift.
   bool one_region_per_step = true;
+  // On several threads, a step whose displacements the last step's closing kick bounds within
+  // the neighbour skin (Simulation's look-ahead) runs each thread's pass right after its own
+  // drift, without the barrier between them. Off: the barrier in every step.
+  bool pass_after_own_drift = true;
   // On several threads, the batches read another thread's monomers from a copy (the halo)
   // that their own thread writes after the drift, not from the particle arrays. Off: in place.
   bool halo_copy = true;

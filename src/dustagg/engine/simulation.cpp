@@ -198,6 +198,7 @@ void Simulation::update_per_particle_constants() {
   }
   solid_volume_ = 0.0;
   for (double r : p_.radius) solid_volume_ += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  min_radius_ = p_.radius.empty() ? 0.0 : *std::min_element(p_.radius.begin(), p_.radius.end());
   uniform_ = !p_.radius.empty() && settings_.tuning.uniform_monomer_drift;
   for (std::size_t i = 0; i < p_.size() && uniform_; ++i)
     uniform_ = inv_mass_[i] == inv_mass_[0] && inv_inertia_[i] == inv_inertia_[0] && p_.radius[i] == p_.radius[0];
@@ -205,6 +206,7 @@ void Simulation::update_per_particle_constants() {
 
 void Simulation::refresh() {
   kinetic_blocks_step_ = UINT64_MAX;
+  lookahead_step_ = UINT64_MAX;
   update_per_particle_constants();
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
   rebuild_neighbors();
@@ -302,6 +304,25 @@ void Simulation::step() {
     plan = plan_pass(dt_, false, half, true, true);
     drift_parts_.assign(static_cast<std::size_t>(threads), DriftPart{});
   }
+  // Where the look-ahead (simulation.hpp) bounds this step's displacements within the skin,
+  // the pass follows each thread's drift without a barrier, and the halo entries are written
+  // before the drift. The box's change over the step widens the bound (a remap moves a monomer
+  // by the box's length, which changes by that much). The look-ahead must also pass the
+  // drift's own check (no monomer over the step's limit, every speed finite): the passes must
+  // not meet a state that the step then refuses.
+  bool without_barrier = false;
+  if (one_region && settings_.tuning.pass_after_own_drift && (plan.use_halo || !plan.any_shared) &&
+      lookahead_step_ == step_ && lookahead_kick_dt_ == half && std::isfinite(lookahead_max_v2_) &&
+      dt_ * dt_ * lookahead_max_v2_ < limit * limit * min_radius_ * min_radius_ * (1.0 - 1e-6)) {
+    const double moved = (std::sqrt(last_max_disp2_) + dt_ * std::sqrt(lookahead_max_v2_)) * (1.0 + 1e-9) +
+                         dt_ * norm(box_.length_rate());
+    without_barrier = !neighbors_.exceeds_skin(moved * moved, box_);
+  }
+  if (without_barrier) {
+    if (halo_ready_.size() < static_cast<std::size_t>(threads)) halo_ready_ = std::vector<HaloReady>(static_cast<std::size_t>(threads));
+    if (plan.balance) drift_began_s_.resize(static_cast<std::size_t>(threads));
+    plan.after_own_drift = plan.balance;
+  }
   bool passed = false;  // the pass ran in the region
   // Where the stress was read after the last step (a stretch or a compression reads it every
   // step), each thread sums the kinetic tensor of its own blocks at the end of the pass, in
@@ -323,6 +344,12 @@ void Simulation::step() {
     // This thread's halo lines, which another core read in the last pass: asked for now, to
     // write, so that their round trip overlaps the drift rather than holding up the fill.
     if (one_region && plan.use_halo && nt == plan.threads) prefetch_halo_of(static_cast<int>(t));
+    const bool ahead = without_barrier && nt == plan.threads;  // the same for every thread of the team
+    if (ahead && plan.after_own_drift) drift_began_s_[static_cast<std::size_t>(t)].s = omp_get_wtime();
+    if (ahead && plan.use_halo) {
+      fill_halo_ahead_of(static_cast<int>(t), half, dt_);
+      halo_ready_[static_cast<std::size_t>(t)].step.store(step_, std::memory_order_release);
+    }
     const UniformMonomer same = uniform_ ? UniformMonomer{inv_mass_[0], inv_inertia_[0], p_.radius[0]} : UniformMonomer{};
     auto drift = uniform_ ? kick_and_drift<true> : kick_and_drift<false>;
     bad |= drift(i_first, i_last, half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(), inv_inertia_.data(), same,
@@ -342,7 +369,21 @@ void Simulation::step() {
       }
       if (list_sized) max_disp2 = std::max(max_disp2, norm2(box_.minimum_image(p_.x[i] - x_build[i]).dr));
     }
-    if (one_region) {
+    if (ahead) {
+      // The pass reads the later threads' monomers from their halo entries only.
+      const int me = static_cast<int>(t), team = static_cast<int>(nt);
+      if (plan.use_halo)
+        for (int u = me + 1; u < team; ++u)
+          while (halo_ready_[static_cast<std::size_t>(u)].step.load(std::memory_order_acquire) != step_) __builtin_ia32_pause();
+      if (me == 0) t_pass = omp_get_wtime();
+      pass_in_team(plan, me, team, t_gather, true);
+      if (kinetic_wanted)
+        for (std::size_t kb = b_first; kb < b_last; ++kb) kinetic_blocks_[kb] = kinetic_of_block(kb);
+      if (me == 0) {
+        passed = true;
+        kinetic_done = kinetic_wanted;
+      }
+    } else if (one_region) {
       // Every thread needs the whole step's checks before the pass: each leaves its own,
       // and after the barrier each reads them all, so that all decide alike. Its halo
       // entries go before the same barrier (unused if the pass does not follow).
@@ -373,6 +414,10 @@ void Simulation::step() {
     }
   }
   if (bad) report_fault();
+  // The bound held (it cannot fail: the triangle inequality); were it to, the pass would
+  // have used a list the one-thread run rebuilds first.
+  if (without_barrier && passed && neighbors_.exceeds_skin(max_disp2, box_))
+    throw std::logic_error("step: the displacement look-ahead did not bound the drift");
   double remap_work = 0.0;
   if (crossed)  // rare: summed in particle order, so the thread count cannot change it
     for (double& e : remap_kinetic_) {
@@ -387,13 +432,18 @@ void Simulation::step() {
     double t_forces = t_drifted;
     if (!list_sized || neighbors_.exceeds_skin(max_disp2, box_)) {
       rebuild_neighbors();
+      max_disp2 = 0.0;  // the list's positions are these
       t_forces = omp_get_wtime();
       timings_.neighbor_s += t_forces - t_drifted;
     }
     compute_forces(dt_, false, half, true, t_forces);  // includes the second half kick (and times its phases)
   }
   ++timings_.steps;
+  if (without_barrier && passed) ++timings_.steps_after_own_drift;
   kinetic_blocks_step_ = kinetic_done ? step_ + 1 : UINT64_MAX;
+  // The pass's closing kick left the next drift's speeds (end_pass): the look-ahead for the next step.
+  last_max_disp2_ = max_disp2;
+  lookahead_step_ = neighbors_.valid_for(p_.size()) ? step_ + 1 : UINT64_MAX;
   boundary_work_ += 0.5 * (power_before + boundary_power_) * dt_ + remap_work;
   ++step_;
   time_ += dt_;

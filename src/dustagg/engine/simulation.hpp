@@ -5,8 +5,10 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <stdexcept>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -76,6 +78,7 @@ class Simulation {
   void set_dt_over_tc(double dt_over_tc) {
     settings_.dt_over_tc = dt_over_tc;
     dt_ = dt_over_tc * base_.t_c;
+    lookahead_step_ = UINT64_MAX;
   }
 
   // Switches the options that never change a result (the SIMD batch, the prefetch, the
@@ -85,13 +88,15 @@ class Simulation {
                                   bool balance_threads = EngineTuning{}.balance_threads,
                                   bool one_region_per_step = EngineTuning{}.one_region_per_step,
                                   bool halo_copy = EngineTuning{}.halo_copy,
-                                  bool owner_gathers = EngineTuning{}.owner_gathers) {
+                                  bool owner_gathers = EngineTuning{}.owner_gathers,
+                                  bool pass_after_own_drift = EngineTuning{}.pass_after_own_drift) {
     settings_.tuning.batch_contact_pass = batch_contact_pass;
     settings_.tuning.prefetch_second_monomers_from = prefetch_second_monomers_from;
     settings_.tuning.balance_threads = balance_threads;
     settings_.tuning.one_region_per_step = one_region_per_step;
     settings_.tuning.halo_copy = halo_copy;
     settings_.tuning.owner_gathers = owner_gathers;
+    settings_.tuning.pass_after_own_drift = pass_after_own_drift;
   }
 
   // Sets dL/dt per axis [m/s]; each face then moves at half of it.
@@ -100,6 +105,7 @@ class Simulation {
   const Particles& particles() const { return p_; }
   Particles& mutable_particles() {  // tests and protocols; call refresh() after edits
     kinetic_blocks_step_ = UINT64_MAX;  // the velocities may change
+    lookahead_step_ = UINT64_MAX;       // and so may the next drift
     return p_;
   }
   const PeriodicBox& box() const { return box_; }
@@ -182,12 +188,30 @@ class Simulation {
     bool use_halo = false, owner_gathers = false;
     bool initial = false, forces_zeroed = false;
     double dt_drift = 0.0, kick_dt = 0.0;
+    bool after_own_drift = false;  // each thread's pass follows its own drift without a barrier (set by step())
   };
   PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
   void pass_blocks_of(const PassPlan& plan, int t);
   void gather_shared(const PassPlan& plan, int member, int team);
-  void gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last);
+  // The largest |v|^2 of the next drift's velocities v (and omega) a closing kick leaves; NaN
+  // once any is not finite, which the look-ahead then refuses.
+  struct NextDriftSpeeds {
+    double v2 = 0.0;
+    int not_finite = 0;
+    void add(const Vec3& v, const Vec3& omega) {
+      const double a = norm2(v), b = norm2(omega);
+      v2 = a > v2 ? a : v2;
+      not_finite |= static_cast<int>(!(a < kInfinity)) | static_cast<int>(!(b < kInfinity));
+    }
+    double max_v2() const { return not_finite ? std::numeric_limits<double>::quiet_NaN() : v2; }
+    static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  };
+  void gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last, NextDriftSpeeds& max_v2);
   void fill_halo_of(int t);
+  // Thread t's halo entries as its coming drift will leave them (the same kick, drift and
+  // remap, in the same operations: the same bits), written before that drift, so that the
+  // other threads' passes need not wait for the whole of it.
+  void fill_halo_ahead_of(int t, double half_dt, double dt);
   void prefetch_halo_of(int t) const;  // asks for thread t's halo lines, to write, ahead of its fill
   // Phases 1 and 2 in a region (and first the halo, unless the caller filled it before a barrier).
   void pass_in_team(const PassPlan& plan, int member, int team, double& t_gather, bool halo_filled = false);
@@ -205,6 +229,7 @@ class Simulation {
 
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m, 1/I per particle: the kicks multiply
   bool uniform_ = false;  // every monomer has the same 1/m, 1/I and radius (and uniform_monomer_drift is on)
+  double min_radius_ = 0.0;  // the smallest monomer's [m]: the step's displacement limit is in its units
   double solid_volume_ = 0.0;  // sum of 4/3 pi r^3 [m^3]: filling_factor() runs every step
 
   VerletList neighbors_;
@@ -225,6 +250,37 @@ class Simulation {
     double max_disp2 = 0.0;
   };
   std::vector<DriftPart> drift_parts_;  // one per thread, for the step's one region
+
+  // The look-ahead that lets a step's pass follow each thread's own drift without a barrier
+  // (step()): the neighbour list's test needs every monomer's displacement after the drift,
+  // which no thread knows before all have drifted, but the closing half kick of the step
+  // before knows every next drift's step, dt |v + F dt/(2m)|. With the largest displacement
+  // since the build after that step, their sum bounds the next (the triangle inequality):
+  // where the bound stays within the skin the list needs no rebuild, and the step's threads
+  // go from drift to pass, each waiting only for the halo entries it reads.
+  std::uint64_t lookahead_step_ = UINT64_MAX;  // the step the look-ahead is for (UINT64_MAX: none)
+  double lookahead_kick_dt_ = 0.0;             // the closing kick's dt/2 it assumed
+  double lookahead_max_v2_ = 0.0;              // max |v + F kick_dt/m|^2 over the monomers [m^2/s^2]
+  double last_max_disp2_ = 0.0;                // max |x - x_build|^2 after the last drift [m^2]
+  struct alignas(64) ThreadMax {  // one thread's part of lookahead_max_v2_ (a cache line each)
+    double v2 = 0.0;
+  };
+  std::vector<ThreadMax> pass_max_v2_, gather_max_v2_;  // by the pass's thread, by the gather's member
+  struct alignas(64) ThreadClock {
+    double s = 0.0;
+  };
+  std::vector<ThreadClock> drift_began_s_;  // per thread, in a step without the barrier: omp_get_wtime() as its drift began
+  // Per thread: the step whose halo entries it has written ahead (release; the readers acquire).
+  struct alignas(64) HaloReady {
+    std::atomic<std::uint64_t> step{UINT64_MAX};
+    HaloReady() = default;
+    HaloReady(const HaloReady& o) : step(o.step.load(std::memory_order_relaxed)) {}
+    HaloReady& operator=(const HaloReady& o) {
+      step.store(o.step.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      return *this;
+    }
+  };
+  std::vector<HaloReady> halo_ready_;
 
   // The contact pass runs in phases so that results do not depend on the thread count:
   // (1) each thread takes a contiguous range of blocks of pairs: a pair adds its forces

@@ -13,6 +13,7 @@ namespace dustagg {
 
 struct StepTimings {
   std::uint64_t steps = 0;
+  std::uint64_t steps_after_own_drift = 0;  // steps whose threads went from their drift to the pass without a barrier
   double drift_s = 0.0;          // half kick, drift, remap at the faces, the displacement test
   double neighbor_s = 0.0;       // neighbour-list rebuilds, with the contact table's carry-over
   double contact_pass_s = 0.0;   // every pair: contacts stepped, formed, broken; forces, energies, virial; the closing half kick
@@ -45,6 +46,7 @@ struct StepTimings {
   friend StepTimings operator-(const StepTimings& later, const StepTimings& earlier) {
     StepTimings d = later;
     d.steps -= earlier.steps;
+    d.steps_after_own_drift -= earlier.steps_after_own_drift;
     d.drift_s -= earlier.drift_s;
     d.neighbor_s -= earlier.neighbor_s;
     d.contact_pass_s -= earlier.contact_pass_s;

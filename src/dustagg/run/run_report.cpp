@@ -31,6 +31,7 @@ nlohmann::ordered_json timing_json(const StepTimings& t, double wall_s) {
   j["thread_busy_s"] = t.thread_busy_s;
   j["slowest_thread_busy_s"] = t.slowest_thread_busy_s;
   j["thread_imbalance"] = t.thread_imbalance();
+  j["steps_after_own_drift"] = t.steps_after_own_drift;
   return j;
 }
 
