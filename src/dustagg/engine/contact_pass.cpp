@@ -4,6 +4,7 @@
 // contact table" and "Threads").
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <omp.h>
 
 #include "dustagg/core/prefix_sum.hpp"
@@ -16,6 +17,10 @@ namespace dustagg {
 using physics::ContactState;
 using physics::PairConstants;
 using physics::PairGeometry;
+
+// What a pass that does not look ahead leaves for the look-ahead's speed: none (step() then
+// keeps the barrier).
+constexpr double kNoLookAhead = std::numeric_limits<double>::quiet_NaN();
 
 // Whether pair k, not bonded, lies beyond the distance at which it forms a contact (its radii,
 // with the set-up's tolerance in an initial pass): then it adds nothing to the pass.
@@ -396,6 +401,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   // Second monomers from here on belong to later threads: the batch reads them from the halo.
   const std::uint32_t remote_from = use_halo ? static_cast<std::uint32_t>(i_last) : UINT32_MAX;
   NextDriftSpeeds next_speeds;  // of this thread's monomers, for the look-ahead
+  const bool look_ahead = threads > 1 && settings_.tuning.pass_after_own_drift;  // one thread has no barrier to skip
   std::size_t slot_cursor = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t)] : 0;
   const std::size_t slot_end = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t) + 1] : 0;
   for (std::size_t b = b_first; b < b_last; ++b) {
@@ -532,8 +538,14 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     // The block's own monomers now have all their pairs (the list pairs i < j, so every
     // pair of a monomer lies in its block or an earlier one of this thread, unless it is
     // shared): their closing half kick, while their data are still in the cache.
-    // And the speed of each one's next drift, for the look-ahead (step()).
-    if (kick_dt != 0.0)
+    // On several threads also the speed of each one's next drift, for the look-ahead (step()).
+    if (kick_dt != 0.0 && !look_ahead)
+      for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
+        if (any_shared && shared_[i]) continue;
+        p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
+        p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
+      }
+    if (kick_dt != 0.0 && look_ahead)
       for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
         if (any_shared && shared_[i]) continue;
         const Vec3 kick = p_.force[i] * (kick_dt * inv_mass_[i]);
@@ -543,7 +555,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         next_speeds.add(p_.v[i] + kick, p_.omega[i] + spin_kick);
       }
   }
-  if (kick_dt != 0.0) pass_max_v2_[static_cast<std::size_t>(t)].v2 = next_speeds.max_v2();
+  if (kick_dt != 0.0) pass_max_v2_[static_cast<std::size_t>(t)].v2 = look_ahead ? next_speeds.max_v2() : kNoLookAhead;
   const double t_end = balance || time_threads ? omp_get_wtime() : 0.0;
   const double seconds = t_end - t_start;
   if (time_threads) pass_busy_s_[static_cast<std::size_t>(t)] = seconds;
@@ -574,7 +586,7 @@ void Simulation::gather_shared(const PassPlan& plan, int member, int team) {
     gather_shared_range(plan, n_shared * static_cast<std::size_t>(member) / static_cast<std::size_t>(team),
                         n_shared * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(team), max_v2);
   }
-  if (plan.kick_dt != 0.0) gather_max_v2_[static_cast<std::size_t>(member)].v2 = max_v2.max_v2();
+  if (plan.kick_dt != 0.0) gather_max_v2_[static_cast<std::size_t>(member)].v2 = plan.threads > 1 ? max_v2.max_v2() : kNoLookAhead;
 }
 
 // The gather and the half kick of shared_particles_[s_first, s_last).

@@ -4,7 +4,9 @@
 // compression, stretching) are loops over step() that set the face speeds.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <atomic>
 #include <stdexcept>
 #include <cstdint>
@@ -193,18 +195,21 @@ class Simulation {
   PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
   void pass_blocks_of(const PassPlan& plan, int t);
   void gather_shared(const PassPlan& plan, int member, int team);
-  // The largest |v|^2 of the next drift's velocities v (and omega) a closing kick leaves; NaN
-  // once any is not finite, which the look-ahead then refuses.
+  // The largest |v|^2 of the next drift's velocities v a closing kick leaves, and whether every
+  // v and omega is finite. Kept as bit patterns: a square is never negative, and the bits of
+  // non-negative doubles order as unsigned integers do, with inf and NaN above every finite
+  // value, so one integer max (which the compiler vectorises, unlike a max of doubles) holds both.
   struct NextDriftSpeeds {
-    double v2 = 0.0;
-    int not_finite = 0;
+    std::uint64_t v2_bits = 0, omega2_bits = 0;
     void add(const Vec3& v, const Vec3& omega) {
-      const double a = norm2(v), b = norm2(omega);
-      v2 = a > v2 ? a : v2;
-      not_finite |= static_cast<int>(!(a < kInfinity)) | static_cast<int>(!(b < kInfinity));
+      v2_bits = std::max(v2_bits, std::bit_cast<std::uint64_t>(norm2(v)));
+      omega2_bits = std::max(omega2_bits, std::bit_cast<std::uint64_t>(norm2(omega)));
     }
-    double max_v2() const { return not_finite ? std::numeric_limits<double>::quiet_NaN() : v2; }
-    static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    // NaN where any was not finite (the look-ahead then refuses).
+    double max_v2() const {
+      constexpr std::uint64_t kInf = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
+      return v2_bits >= kInf || omega2_bits >= kInf ? std::numeric_limits<double>::quiet_NaN() : std::bit_cast<double>(v2_bits);
+    }
   };
   void gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last, NextDriftSpeeds& max_v2);
   void fill_halo_of(int t);
