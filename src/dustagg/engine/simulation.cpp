@@ -1,6 +1,7 @@
 #include "dustagg/engine/simulation.hpp"
 
 #include <algorithm>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -372,9 +373,13 @@ void Simulation::step() {
     if (ahead) {
       // The pass reads the later threads' monomers from their halo entries only.
       const int me = static_cast<int>(t), team = static_cast<int>(nt);
+      // A short spin (that thread writes them first thing), then yielding the CPU: where another
+      // job shares it, that thread may be waiting for this one's CPU.
       if (plan.use_halo)
         for (int u = me + 1; u < team; ++u)
-          while (halo_ready_[static_cast<std::size_t>(u)].step.load(std::memory_order_acquire) != step_) __builtin_ia32_pause();
+          for (int spins = 0; halo_ready_[static_cast<std::size_t>(u)].step.load(std::memory_order_acquire) != step_; ++spins)
+            if (spins < 4096) __builtin_ia32_pause();
+            else std::this_thread::yield();
       if (me == 0) t_pass = omp_get_wtime();
       pass_in_team(plan, me, team, t_gather, true);
       if (kinetic_wanted)
