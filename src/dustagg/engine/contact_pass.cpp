@@ -182,7 +182,9 @@ void Simulation::assign_owners(int threads) {
         std::lower_bound(shared_particles_.begin(), shared_particles_.end(), first) - shared_particles_.begin());
   }
   halo_.resize(shared_particles_.size());
-  // Each thread's pairs with a slot, in pair order (for the prefetches of the pass).
+  // Each thread's pairs with a slot, in pair order: a pair's slot is work_[its place here],
+  // so that the slots one core writes and the other reads lie in as few lines as they fill
+  // (slots by pair index spread them over a line each).
   slot_pairs_.clear();
   slot_pairs_of_thread_.assign(static_cast<std::size_t>(threads) + 1, 0);
   for (int t = 0; t < threads; ++t) {
@@ -196,7 +198,9 @@ void Simulation::assign_owners(int threads) {
   shared_pairs_start_.assign(shared_particles_.size() + 1, 0);
   shared_pairs_.clear();
   if (shared_particles_.empty()) return;
-  work_.resize(pairs.size());
+  work_.resize(slot_pairs_.size());
+  std::vector<std::uint32_t> slot_of_pair(pairs.size(), UINT32_MAX);
+  for (std::size_t w = 0; w < slot_pairs_.size(); ++w) slot_of_pair[slot_pairs_[w]] = static_cast<std::uint32_t>(w);
   for (const NeighborPair& pr : pairs) {
     if (shared_[pr.i]) ++shared_pairs_start_[shared_index_[pr.i]];
     if (shared_[pr.j]) ++shared_pairs_start_[shared_index_[pr.j]];
@@ -205,8 +209,8 @@ void Simulation::assign_owners(int threads) {
   shared_pairs_.resize(shared_pairs_start_.back());
   std::vector<std::uint32_t> fill(shared_pairs_start_.begin(), shared_pairs_start_.end() - 1);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (shared_[pairs[k].i]) shared_pairs_[fill[shared_index_[pairs[k].i] - 1]++] = {static_cast<std::uint32_t>(k), 1};
-    if (shared_[pairs[k].j]) shared_pairs_[fill[shared_index_[pairs[k].j] - 1]++] = {static_cast<std::uint32_t>(k), 0};
+    if (shared_[pairs[k].i]) shared_pairs_[fill[shared_index_[pairs[k].i] - 1]++] = {slot_of_pair[k], 1};
+    if (shared_[pairs[k].j]) shared_pairs_[fill[shared_index_[pairs[k].j] - 1]++] = {slot_of_pair[k], 0};
   }
 }
 
@@ -226,11 +230,11 @@ void Simulation::balance_threads(int threads) {
   double pairs_total = 0.0, speed_sum = 0.0;
   std::size_t timed = 0;
   for (std::size_t t = 0; t < nt; ++t) {
-    for (int q = 0; q < kBalanceEvery; ++q) passes[static_cast<std::size_t>(q)] = pass_speed_[static_cast<std::size_t>(q) * nt + t];
+    for (int q = 0; q < kBalanceEvery; ++q) passes[static_cast<std::size_t>(q)] = balance_parts_[t].speed[static_cast<std::size_t>(q)];
     std::sort(passes.begin(), passes.end());
     speed[t] = passes[kBalanceEvery * 3 / 4];
-    pairs_total += static_cast<double>(pass_pairs_[t]);
-    if (pass_pairs_[t] > 0 && speed[t] > 0.0) {
+    pairs_total += static_cast<double>(balance_parts_[t].pairs);
+    if (balance_parts_[t].pairs > 0 && speed[t] > 0.0) {
       speed_sum += speed[t];
       ++timed;
     }
@@ -240,12 +244,12 @@ void Simulation::balance_threads(int threads) {
   // so that it gets work back.
   double speed_total = 0.0;
   for (std::size_t t = 0; t < nt; ++t) {
-    if (!(pass_pairs_[t] > 0 && speed[t] > 0.0)) speed[t] = speed_sum / static_cast<double>(timed);
+    if (!(balance_parts_[t].pairs > 0 && speed[t] > 0.0)) speed[t] = speed_sum / static_cast<double>(timed);
     speed_total += speed[t];
   }
   std::vector<double> shares(nt);
   for (std::size_t t = 0; t < nt; ++t)
-    shares[t] = 0.5 * (static_cast<double>(pass_pairs_[t]) / pairs_total + speed[t] / speed_total);
+    shares[t] = 0.5 * (static_cast<double>(balance_parts_[t].pairs) / pairs_total + speed[t] / speed_total);
   thread_share_ = std::move(shares);
   if (split_blocks(threads) != owned_blocks_) assign_owners(threads);  // else the shared particles stay
 }
@@ -330,15 +334,17 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
   // costs about 40 ns on a virtualised x86 clock, and a step at N = 256 about 15 us.
   const bool time_threads = timed && threads > 1;
   if (timed && timings_.thread_busy_s.size() < static_cast<std::size_t>(threads)) timings_.thread_busy_s.resize(static_cast<std::size_t>(threads), 0.0);
-  if (timed) pass_busy_s_.assign(static_cast<std::size_t>(threads), 0.0);
+  // Each thread writes its own entries of these per-thread arrays in every pass (no reset here:
+  // a line this thread wrote would then cross to the thread that writes it next).
+  if (timed) pass_busy_s_.resize(static_cast<std::size_t>(threads));
   if (kick_dt != 0.0) {
-    pass_max_v2_.assign(static_cast<std::size_t>(threads), ThreadMax{});
-    gather_max_v2_.assign(static_cast<std::size_t>(threads), ThreadMax{});
+    pass_max_v2_.resize(static_cast<std::size_t>(threads));
+    gather_max_v2_.resize(static_cast<std::size_t>(threads));
   }
+  ++pass_serial_;
   if (balance) {
-    if (pass_pairs_.size() != static_cast<std::size_t>(threads)) {
-      pass_speed_.assign(static_cast<std::size_t>(threads * kBalanceEvery), 0.0);
-      pass_pairs_.assign(static_cast<std::size_t>(threads), 0);
+    if (balance_parts_.size() != static_cast<std::size_t>(threads)) {
+      balance_parts_.assign(static_cast<std::size_t>(threads), ThreadBalance{});
       passes_since_balance_ = 0;
     } else if (passes_since_balance_ == kBalanceEvery) {
       balance_threads(threads);
@@ -362,7 +368,8 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
   block_sums_.resize(nblocks);
   const bool use_halo = any_shared && settings_.tuning.halo_copy;
   const bool owner_gathers = any_shared && settings_.tuning.owner_gathers;
-  return PassPlan{threads, balance, timed, time_threads, any_shared, use_batch, use_halo, owner_gathers, initial, forces_zeroed, dt_drift, kick_dt};
+  return PassPlan{threads, balance, timed, time_threads, any_shared, use_batch, use_halo, owner_gathers, initial, forces_zeroed, dt_drift, kick_dt,
+                  false, pass_serial_};
 }
 
 // Phase 1 for the blocks that thread t owns (whichever team member runs it).
@@ -403,6 +410,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   NextDriftSpeeds next_speeds;  // of this thread's monomers, for the look-ahead
   const bool look_ahead = threads > 1 && settings_.tuning.pass_after_own_drift;  // one thread has no barrier to skip
   std::size_t slot_cursor = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t)] : 0;
+  std::size_t slot_next = slot_cursor;  // the next slot this thread's pairs write
   const std::size_t slot_end = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t) + 1] : 0;
   for (std::size_t b = b_first; b < b_last; ++b) {
     BlockSums sums{};
@@ -417,7 +425,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
       for (const std::size_t ahead_end = k_chunk_end + physics::BondedBatch::kCapacity;
            slot_cursor < slot_end && slot_pairs_[slot_cursor] < ahead_end; ++slot_cursor) {
         const std::uint32_t k_ahead = slot_pairs_[slot_cursor];
-        __builtin_prefetch(&work_[k_ahead], 1, 3);
+        __builtin_prefetch(&work_[slot_cursor], 1, 3);
         const std::uint32_t j_ahead = pairs[k_ahead].j;
         if (j_ahead >= remote_from) __builtin_prefetch(&halo_[shared_index_[j_ahead] - 1], 0, 3);
       }
@@ -456,6 +464,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         const std::uint32_t i = pairs[k].i, j = pairs[k].j;
         const bool shared_i = any_shared && shared_[i], shared_j = any_shared && shared_[j];
         const bool slot = shared_i || shared_j;
+        const std::size_t w_index = slot ? slot_next++ : 0;  // its slot: pairs with one come in slot_pairs_ order
         // What a pair that holds a contact after this step adds, in this order.
         auto add_active = [&](const Vec3& r, const Vec3& f, const Vec3& t1, const Vec3& t2,
                               const physics::ContactEnergy& e, double damping_loss, double boundary_power) {
@@ -480,7 +489,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
             p_.torque[j] += t2;
           }
           if (slot) {
-            PairWork& w = work_[k];
+            PairWork& w = work_[w_index];
             w.force_on_1 = f;
             w.torque_on_1 = t1;
             w.torque_on_2 = t2;
@@ -490,7 +499,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         // adds zeros for the others, which leaves sums of non-negative terms bit for bit as
         // they are). Its state is in the table already.
         auto take_lane = [&](const physics::BondedBatch& bb, int l, const std::array<int, 3>& shift) {
-          if (slot) work_[k].active = 1;
+          if (slot) work_[w_index].active = 1;
           const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
           const bool across = (shift[0] | shift[1] | shift[2]) != 0;
           add_active({bb.rx[l], bb.ry[l], bb.rz[l]}, f, {bb.t1x[l], bb.t1y[l], bb.t1z[l]}, {bb.t2x[l], bb.t2y[l], bb.t2z[l]},
@@ -512,7 +521,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
             break;
           }
           case LaneSource::kApart:
-            if (slot) work_[k].active = 0;
+            if (slot) work_[w_index].active = 0;
             break;
           case LaneSource::kOneActive:
           case LaneSource::kOneLossesOnly: {
@@ -525,7 +534,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
             sums.lost.rolling += o.lost.rolling;
             sums.lost.twisting += o.lost.twisting;
             const bool active = source[lane] == LaneSource::kOneActive;
-            if (slot) work_[k].active = active;
+            if (slot) work_[w_index].active = active;
             if (active)
               add_active(o.r12, o.forces.force_on_1, o.forces.torque_on_1, o.forces.torque_on_2, o.forces.energy,
                          o.lost.damping, o.boundary_power);
@@ -555,18 +564,18 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         next_speeds.add(p_.v[i] + kick, p_.omega[i] + spin_kick);
       }
   }
-  if (kick_dt != 0.0) pass_max_v2_[static_cast<std::size_t>(t)].v2 = look_ahead ? next_speeds.max_v2() : kNoLookAhead;
+  if (kick_dt != 0.0) pass_max_v2_[static_cast<std::size_t>(t)] = {look_ahead ? next_speeds.max_v2() : kNoLookAhead, plan.serial};
   const double t_end = balance || time_threads ? omp_get_wtime() : 0.0;
   const double seconds = t_end - t_start;
-  if (time_threads) pass_busy_s_[static_cast<std::size_t>(t)] = seconds;
+  if (time_threads) pass_busy_s_[static_cast<std::size_t>(t)].s = seconds;
   if (balance) {
     const std::size_t pairs_done = block_begin_[b_last] - block_begin_[b_first];
-    pass_pairs_[static_cast<std::size_t>(t)] = pairs_done;
+    ThreadBalance& mine = balance_parts_[static_cast<std::size_t>(t)];
+    mine.pairs = pairs_done;
     // Where the pass followed this thread's drift without a barrier, the two together are
     // what the split balances: the time since its drift began.
     const double balanced_s = plan.after_own_drift ? t_end - drift_began_s_[static_cast<std::size_t>(t)].s : seconds;
-    pass_speed_[static_cast<std::size_t>(passes_since_balance_ * threads + t)] =
-        balanced_s > 0.0 ? static_cast<double>(pairs_done) / balanced_s : 0.0;
+    mine.speed[static_cast<std::size_t>(passes_since_balance_)] = balanced_s > 0.0 ? static_cast<double>(pairs_done) / balanced_s : 0.0;
   }
 }
 
@@ -586,7 +595,7 @@ void Simulation::gather_shared(const PassPlan& plan, int member, int team) {
     gather_shared_range(plan, n_shared * static_cast<std::size_t>(member) / static_cast<std::size_t>(team),
                         n_shared * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(team), max_v2);
   }
-  if (plan.kick_dt != 0.0) gather_max_v2_[static_cast<std::size_t>(member)].v2 = plan.threads > 1 ? max_v2.max_v2() : kNoLookAhead;
+  if (plan.kick_dt != 0.0) gather_max_v2_[static_cast<std::size_t>(member)] = {plan.threads > 1 ? max_v2.max_v2() : kNoLookAhead, plan.serial};
 }
 
 // The gather and the half kick of shared_particles_[s_first, s_last).
@@ -596,11 +605,11 @@ void Simulation::gather_shared_range(const PassPlan& plan, std::size_t s_first, 
   for (std::size_t s = s_first; s < s_last; ++s) {
     if (s + kAhead < s_last)
       for (std::uint32_t e = shared_pairs_start_[s + kAhead]; e < shared_pairs_start_[s + kAhead + 1]; ++e)
-        __builtin_prefetch(&work_[shared_pairs_[e].pair], 0, 3);
+        __builtin_prefetch(&work_[shared_pairs_[e].slot], 0, 3);
     const std::size_t i = shared_particles_[s];
     Vec3 f, t;
     for (std::uint32_t e = shared_pairs_start_[s]; e < shared_pairs_start_[s + 1]; ++e) {
-      const PairWork& w = work_[shared_pairs_[e].pair];
+      const PairWork& w = work_[shared_pairs_[e].slot];
       if (!w.active) continue;
       if (shared_pairs_[e].first) {
         f += w.force_on_1;
@@ -628,11 +637,11 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   const bool timed = plan.timed, time_threads = plan.time_threads, any_shared = plan.any_shared;
   if (plan.balance) ++passes_since_balance_;
   if (timed) {
-    if (!time_threads) pass_busy_s_[0] = t_end - timed_from;  // one thread: busy for the whole pass
+    if (!time_threads) pass_busy_s_[0].s = t_end - timed_from;  // one thread: busy for the whole pass
     double slowest = 0.0;
     for (std::size_t t = 0; t < pass_busy_s_.size(); ++t) {
-      timings_.thread_busy_s[t] += pass_busy_s_[t];
-      slowest = std::max(slowest, pass_busy_s_[t]);
+      timings_.thread_busy_s[t] += pass_busy_s_[t].s;
+      slowest = std::max(slowest, pass_busy_s_[t].s);
     }
     timings_.slowest_thread_busy_s += slowest;
     timings_.contact_pass_s += (any_shared ? t_gather : t_end) - timed_from;
@@ -643,8 +652,9 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   if (plan.kick_dt != 0.0) {
     auto keep_nan_max = [](double a, double b) { return b > a || b != b ? b : a; };  // a NaN stays
     lookahead_max_v2_ = 0.0;
-    for (const ThreadMax& m : pass_max_v2_) lookahead_max_v2_ = keep_nan_max(lookahead_max_v2_, m.v2);
-    for (const ThreadMax& m : gather_max_v2_) lookahead_max_v2_ = keep_nan_max(lookahead_max_v2_, m.v2);
+    for (const ThreadMax& m : pass_max_v2_) lookahead_max_v2_ = m.pass == plan.serial ? keep_nan_max(lookahead_max_v2_, m.v2) : kNoLookAhead;
+    for (const ThreadMax& m : gather_max_v2_)  // a member that gathered nothing this pass left none
+      if (m.pass == plan.serial) lookahead_max_v2_ = keep_nan_max(lookahead_max_v2_, m.v2);
     lookahead_kick_dt_ = plan.kick_dt;
   }
 

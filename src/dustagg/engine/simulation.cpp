@@ -303,7 +303,7 @@ void Simulation::step() {
   PassPlan plan;
   if (one_region) {
     plan = plan_pass(dt_, false, half, true, true);
-    drift_parts_.assign(static_cast<std::size_t>(threads), DriftPart{});
+    if (drift_parts_.size() != static_cast<std::size_t>(threads)) drift_parts_.assign(static_cast<std::size_t>(threads), DriftPart{});
   }
   // Where the look-ahead (simulation.hpp) bounds this step's displacements within the skin,
   // the pass follows each thread's drift without a barrier, and the halo entries are written

@@ -191,6 +191,7 @@ class Simulation {
     bool initial = false, forces_zeroed = false;
     double dt_drift = 0.0, kick_dt = 0.0;
     bool after_own_drift = false;  // each thread's pass follows its own drift without a barrier (set by step())
+    std::uint64_t serial = 0;      // the pass's number (pass_serial_)
   };
   PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
   void pass_blocks_of(const PassPlan& plan, int t);
@@ -246,7 +247,10 @@ class Simulation {
   Sym3 virial_{};
   double boundary_work_ = 0.0, boundary_power_ = 0.0;
   StepTimings timings_;
-  std::vector<double> pass_busy_s_;  // this pass: each thread's busy seconds
+  struct alignas(64) ThreadClock {  // one thread's number, a cache line each: no thread writes another's line
+    double s = 0.0;
+  };
+  std::vector<ThreadClock> pass_busy_s_;  // this pass: each thread's busy seconds
   std::vector<double> remap_kinetic_;  // per particle, this step's kinetic jump at a crossing
   std::vector<double> drift_disp2_;  // per particle, this step: |x - x_build|^2 [m^2], or -1 if it needs the remap or an image shift
   std::vector<Vec3> no_list_ref_;         // zeros: the drift's reference when the list is not sized
@@ -269,11 +273,9 @@ class Simulation {
   double last_max_disp2_ = 0.0;                // max |x - x_build|^2 after the last drift [m^2]
   struct alignas(64) ThreadMax {  // one thread's part of lookahead_max_v2_ (a cache line each)
     double v2 = 0.0;
+    std::uint64_t pass = 0;  // the pass it is from (PassPlan::serial): older parts are left out
   };
   std::vector<ThreadMax> pass_max_v2_, gather_max_v2_;  // by the pass's thread, by the gather's member
-  struct alignas(64) ThreadClock {
-    double s = 0.0;
-  };
   std::vector<ThreadClock> drift_began_s_;  // per thread, in a step without the barrier: omp_get_wtime() as its drift began
   // Per thread: the step whose halo entries it has written ahead (release; the readers acquire).
   struct alignas(64) HaloReady {
@@ -334,8 +336,8 @@ class Simulation {
     Vec3 force_on_1, torque_on_1, torque_on_2;
     std::uint8_t active = 0;  // bonded after this evaluation: contributes forces
   };
-  struct PairRef { std::uint32_t pair; std::uint8_t first; };  // particle is pair.i (first) or pair.j
-  std::vector<PairWork> work_;
+  struct PairRef { std::uint32_t slot; std::uint8_t first; };  // the pair's slot; the particle is its i (first) or its j
+  std::vector<PairWork> work_;  // the slots, in the order of slot_pairs_
   // The pairs of each shared particle, in pair order (CSR over shared_particles_), with the
   // ownership.
   std::vector<std::uint32_t> shared_pairs_start_;
@@ -358,8 +360,12 @@ class Simulation {
   // threads' measured speeds in phase 1.
   void balance_threads(int threads);
   static constexpr int kBalanceEvery = 16;
-  std::vector<double> pass_speed_;        // [pass * threads + t]: thread t's pairs per second in phase 1
-  std::vector<std::size_t> pass_pairs_;   // thread t's pairs in the last pass
+  struct alignas(64) ThreadBalance {  // what thread t leaves for the balancer (its own cache lines)
+    std::array<double, kBalanceEvery> speed{};  // [pass]: its pairs per second in phase 1
+    std::size_t pairs = 0;                     // its pairs in the last pass
+  };
+  std::vector<ThreadBalance> balance_parts_;
+  std::uint64_t pass_serial_ = 0;
   int passes_since_balance_ = 0;
   std::vector<std::uint8_t> shared_;
   std::vector<std::uint32_t> shared_particles_;
