@@ -199,7 +199,8 @@ class Simulation {
   // The largest |v|^2 of the next drift's velocities v a closing kick leaves, and whether every
   // v and omega is finite. Kept as bit patterns: a square is never negative, and the bits of
   // non-negative doubles order as unsigned integers do, with inf and NaN above every finite
-  // value, so one integer max (which the compiler vectorises, unlike a max of doubles) holds both.
+  // value, so one integer max holds both (and a NaN cannot slip past it, as it does a
+  // comparison of doubles).
   struct NextDriftSpeeds {
     std::uint64_t v2_bits = 0, omega2_bits = 0;
     void add(const Vec3& v, const Vec3& omega) {
