@@ -13,8 +13,10 @@ Writes, in DIR (default: this folder):
   fig10.csv  seed 1: N(r < r_in) at r_in = 2-4 r0 and 8 r0 to half the box, with the local
              fractal dimension d ln N / d ln r_in fitted in both ranges, per snapshot;
   fig03_n16384.csv  as fig03.csv at the paper's N = 16384: the phi_init = 0.1 stretches of
-             studies/fig05_phi_init (the default protocol, one per seed, each stopped once its
-             stress stayed below half its maximum for 10% of strain)."""
+             studies/fig05_phi_init (seeds 1-5, stretched from a settled snapshot of a
+             compression to phi = 0.5) and of n16384/ (seeds 6-10, compressed straight to
+             0.1: sweep_n16384.toml), by the default protocol, each stopped once its stress
+             stayed below half its maximum for 10% of strain."""
 import glob
 import json
 import math
@@ -201,7 +203,8 @@ def main():
     t3 = fig03(rs)
     dustagg.write_csv(os.path.join(args.out, "fig03.csv"), t3)
     dustagg.write_csv(os.path.join(args.out, "fig09.csv"), fig09(rs))
-    large = [r for r in runs(os.path.join(HERE, "..", "fig05_phi_init")) if abs(r.phi_init - 0.1) < 1e-6]
+    large = ([r for r in runs(os.path.join(HERE, "..", "fig05_phi_init")) if abs(r.phi_init - 0.1) < 1e-6]
+             + runs(os.path.join(HERE, "n16384")))
     if large:
         t3_large = fig03(large)
         dustagg.write_csv(os.path.join(args.out, "fig03_n16384.csv"), t3_large)

@@ -12,7 +12,8 @@ DIR defaults to this folder. A stretch that stopped with its maximum among its l
 stop_windows_below windows gives a lower bound, not a strength, and is left out of the fit.
 And DIR/fig05_v_b.csv: the same aggregates at phi_init 0.3 and 0.5 stretched at v_b = 0.1
 c_s,eff(phi_init) (runs_v_b_0.1cs/, the default before v_b was held to 0.1 v_break, 0.12 and
-0.20 v_break there) beside the default's runs, seed by seed."""
+0.20 v_break there) beside the default's runs, seed by seed. And DIR/fig05_n4096_low.csv: the
+two loosest points at N = 4096 (low_phi_n4096/), run by run, as fig05_runs.csv."""
 import glob
 import json
 import os
@@ -108,7 +109,7 @@ def v_b_rows(runs):
     return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
 
 
-def plot(png, runs, points, f):
+def plot(png, runs, points, f, low):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -125,6 +126,9 @@ def plot(png, runs, points, f):
         if rs:
             ax.plot([r["phi_init"] for r in rs], [r["P_max_Pa"] for r in rs], marker, color="C1" if bound else "C0",
                     ms=5, alpha=0.7, ls="none", label=label)
+    if low:
+        ax.plot([r["phi_init"] for r in low], [max(r["P_max_Pa"], 1e-3) for r in low], "s", mfc="none", color="C2",
+                ms=6, ls="none", label="N = 4096 (phi_init 0.01, 0.02)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("phi_init")
@@ -142,6 +146,13 @@ def main():
     f = fits(runs, points)
     dustagg.write_csv(os.path.join(args.out, "fig05_runs.csv"), runs)
     dustagg.write_csv(os.path.join(args.out, "fig05.csv"), points)
+    low = run_rows(os.path.join(HERE, "low_phi_n4096"))
+    if low:
+        dustagg.write_csv(os.path.join(args.out, "fig05_n4096_low.csv"), low)
+        for r in low:
+            law = laws.tensile_strength(laws.ICE, r["phi_init"])
+            print(f"N = 4096, phi_init {r['phi_init']}, seed {r['seed']}: P_max {r['P_max_Pa']} Pa, "
+                  f"{r['P_max_Pa'] / law:.3f} of the law, maximum at {r['phi_at_max_over_phi_init']} phi_init")
     checks = v_b_rows(runs)
     if checks:
         dustagg.write_csv(os.path.join(args.out, "fig05_v_b.csv"), checks)
@@ -158,7 +169,7 @@ def main():
     print(f"fit over the maxima (phi_init {t['phi_init']}): beta {t['beta']} +- {t['beta_sigma']}, "
           f"C {t['C']} +- {t['C_sigma']}")
     if args.png:
-        plot(args.png, runs, points, f)
+        plot(args.png, runs, points, f, low)
 
 
 if __name__ == "__main__":
