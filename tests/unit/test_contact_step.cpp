@@ -555,6 +555,34 @@ TEST(ContactStep, EngineWithAndWithoutTheUniformDriftGivesTheSameBits) {
   EXPECT_GT(with.neighbor_list().build_count(), 1u);  // the displacement since the build was measured and used
 }
 
+// A pair apart whose gap at the list's build exceeds how far its monomers can have closed
+// since is skipped without its distance: on 1 and 2 threads (the look-ahead's bound and the
+// drift's), the bits of every pair tested, and the skip taken.
+TEST(ContactStep, SkippingPairsApartByTheirGapChangesNoBit) {
+  const int before = omp_get_max_threads();
+  auto make = [](bool skip) {
+    return stretching_cluster(700, 21, 80.0, [&](SimulationSettings& s) {
+      s.tuning.skip_pairs_apart_by_their_gap = skip;
+      s.tuning.min_particles_per_thread = 1;
+    });
+  };
+  omp_set_num_threads(1);
+  Simulation tested = make(false);
+  tested.run(600);
+  EXPECT_EQ(tested.pairs_apart_skipped(), 0u);
+  EXPECT_GT(tested.neighbor_list().build_count(), 1u);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation skipped = make(true);
+    skipped.run(600);
+    fixtures::expect_identical(tested.capture(), skipped.capture());
+    EXPECT_TRUE(same_bits(tested.ledger().total(), skipped.ledger().total())) << threads;
+    EXPECT_TRUE(same_bits(tested.elastic_energy(), skipped.elastic_energy())) << threads;
+    EXPECT_GT(skipped.pairs_apart_skipped(), 600u) << threads;  // most steps skip some
+  }
+  omp_set_num_threads(before);
+}
+
 // The prefetch of second monomers (on by default only from N = 16384) is a hint to the
 // caches: always on, over 1 and 2 threads (where each thread stops at its own last pair), it
 // writes the bits it writes never on.

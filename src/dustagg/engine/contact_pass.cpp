@@ -22,6 +22,30 @@ using physics::PairGeometry;
 // keeps the barrier).
 constexpr double kNoLookAhead = std::numeric_limits<double>::quiet_NaN();
 
+namespace {
+
+// The closing half kick of monomers [i_first, i_last), none of them shared with another
+// thread, in a loop of its own over restrict pointers: in the pass's loop the compiler
+// reloads every array's address after each store (they might alias the Simulation), and the
+// kick cost 6% of a step (docs/performance.md). kUniform: every monomer has 1/m = inv_mass[0]
+// and 1/I = inv_inertia[0], taken from registers (the same values, so the same bits).
+template <bool kUniform>
+[[gnu::noinline]] void closing_half_kick(std::size_t i_first, std::size_t i_last, double kick_dt, Particles& p,
+                                         const double* __restrict inv_mass, const double* __restrict inv_inertia) {
+  Vec3* __restrict v = p.v.data();
+  Vec3* __restrict omega = p.omega.data();
+  const Vec3* __restrict force = p.force.data();
+  const Vec3* __restrict torque = p.torque.data();
+  const double same_kick = kick_dt * inv_mass[0], same_spin_kick = kick_dt * inv_inertia[0];
+#pragma GCC ivdep
+  for (std::size_t i = i_first; i < i_last; ++i) {
+    v[i] += force[i] * (kUniform ? same_kick : kick_dt * inv_mass[i]);
+    omega[i] += torque[i] * (kUniform ? same_spin_kick : kick_dt * inv_inertia[i]);
+  }
+}
+
+}  // namespace
+
 // Whether pair k, not bonded, lies beyond the distance at which it forms a contact (its radii,
 // with the set-up's tolerance in an initial pass): then it adds nothing to the pass.
 // A second monomer of another thread's is read from the halo: its line in place is the one
@@ -379,6 +403,8 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   const bool balance = plan.balance, time_threads = plan.time_threads, forces_zeroed = plan.forces_zeroed;
   const bool any_shared = plan.any_shared, use_batch = plan.use_batch, initial = plan.initial, use_halo = plan.use_halo;
   const double dt_drift = plan.dt_drift, kick_dt = plan.kick_dt;
+  // An initial pass widens every reach by the set-up's tolerance, which the gaps do not hold.
+  const double closed = initial ? std::numeric_limits<double>::infinity() : plan.closed_since_build_m;
   const double t_start = balance || time_threads ? omp_get_wtime() : 0.0;
   const std::size_t b_first = owned_blocks_[static_cast<std::size_t>(t)];
   const std::size_t b_last = owned_blocks_[static_cast<std::size_t>(t) + 1];
@@ -447,9 +473,16 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         }
         // Most of the rest are pairs apart that stay apart (evaluate_pair's first test,
         // without the call).
-        if (!contacts_.bonded(k) && apart(k, initial, remote_from)) {
-          source[lane] = LaneSource::kApart;
-          continue;
+        if (!contacts_.bonded(k)) {
+          if (pair_gap_m_[k] > closed) {  // still apart, without computing its distance
+            source[lane] = LaneSource::kApart;
+            ++sums.apart_skipped;
+            continue;
+          }
+          if (apart(k, initial, remote_from)) {
+            source[lane] = LaneSource::kApart;
+            continue;
+          }
         }
         source[lane] = evaluate_pair(k, dt_drift, initial, outcome[lane], remote_from) ? LaneSource::kOneActive
                                                                                         : LaneSource::kOneLossesOnly;
@@ -548,7 +581,12 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     // pair of a monomer lies in its block or an earlier one of this thread, unless it is
     // shared): their closing half kick, while their data are still in the cache.
     // On several threads also the speed of each one's next drift, for the look-ahead (step()).
-    if (kick_dt != 0.0 && !look_ahead)
+    if (kick_dt != 0.0 && !look_ahead && !any_shared) {
+      const std::size_t i_first = b * kParticleBlock, i_end = std::min(i_first + kParticleBlock, p_.size());
+      (uniform_ ? closing_half_kick<true> : closing_half_kick<false>)(i_first, i_end, kick_dt, p_, inv_mass_.data(),
+                                                                      inv_inertia_.data());
+    }
+    if (kick_dt != 0.0 && !look_ahead && any_shared)
       for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
         if (any_shared && shared_[i]) continue;
         p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
@@ -663,6 +701,7 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   virial_ = {};
   boundary_power_ = 0.0;
   for (const BlockSums& b : block_sums_) {
+    pairs_apart_skipped_ += b.apart_skipped;
     boundary_power_ += b.boundary_power;
     ledger_.normal += b.lost.normal;
     ledger_.normal_breaking += b.lost.normal_breaking;
@@ -727,8 +766,10 @@ void Simulation::pass_in_team(const PassPlan& plan, int member, int team, double
 }
 
 // The pass in a parallel region of its own (a step runs it in the drift's region: step()).
-void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, double timed_from) {
-  const PassPlan plan = plan_pass(dt_drift, initial, kick_dt, forces_zeroed, timed_from >= 0.0);
+void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, double timed_from,
+                                double closed_since_build_m) {
+  PassPlan plan = plan_pass(dt_drift, initial, kick_dt, forces_zeroed, timed_from >= 0.0);
+  if (!initial) plan.closed_since_build_m = closed_since_build_m;
   double t_gather = 0.0;
 #pragma omp parallel num_threads(plan.threads)
   pass_in_team(plan, omp_get_thread_num(), omp_get_num_threads(), t_gather);

@@ -54,6 +54,10 @@ struct EngineTuning {
   // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
   // from registers rather than from per-monomer arrays. Off: always the arrays. For tests.
   bool uniform_monomer_drift = true;
+  // A pair apart whose gap at the neighbour list's build exceeds how far any two monomers can
+  // have closed since (Simulation::PassPlan::closed_since_build_m) is still apart: its
+  // distance is not computed. Off: every pair apart is tested. For tests.
+  bool skip_pairs_apart_by_their_gap = true;
 };
 
 }  // namespace dustagg

@@ -179,6 +179,9 @@ void Simulation::rebuild_neighbors() {
     contacts_.set_bonded(k, true);
     contacts_.set_state(k, old_contacts.state(o));
   }
+  pair_gap_m_.resize(pairs.size());
+  for (std::size_t q = 0; q < pairs.size(); ++q)
+    pair_gap_m_[q] = norm(box_.minimum_image(p_.x[pairs[q].i] - p_.x[pairs[q].j]).dr) - (p_.radius[pairs[q].i] + p_.radius[pairs[q].j]);
   const std::size_t n = p_.size();
   owners_for_threads_ = 0;  // the pairs changed: assign_owners() again before the next pass
   const std::size_t nblocks = (n + kParticleBlock - 1) / kParticleBlock;
@@ -212,6 +215,13 @@ void Simulation::refresh() {
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
   rebuild_neighbors();
   compute_forces(0.0, false);
+}
+
+double Simulation::closed_since_build(double max_disp2) const {
+  if (!settings_.tuning.skip_pairs_apart_by_their_gap) return std::numeric_limits<double>::infinity();
+  // The margin covers the rounding of the gaps and of the distances the tests would compute
+  // (a few ulp of coordinates of at most a box's length), far below a millionth of a radius.
+  return neighbors_.closing_since_build(max_disp2, box_) * (1.0 + 1e-9) + 1e-6 * min_radius_;
 }
 
 int Simulation::thread_count() const {
@@ -312,14 +322,16 @@ void Simulation::step() {
   // drift's own check (no monomer over the step's limit, every speed finite): the passes must
   // not meet a state that the step then refuses.
   bool without_barrier = false;
+  double moved = 0.0;  // the look-ahead's bound on this step's largest displacement since the build [m]
   if (one_region && settings_.tuning.pass_after_own_drift && (plan.use_halo || !plan.any_shared) &&
       lookahead_step_ == step_ && lookahead_kick_dt_ == half && std::isfinite(lookahead_max_v2_) &&
       dt_ * dt_ * lookahead_max_v2_ < limit * limit * min_radius_ * min_radius_ * (1.0 - 1e-6)) {
-    const double moved = (std::sqrt(last_max_disp2_) + dt_ * std::sqrt(lookahead_max_v2_)) * (1.0 + 1e-9) +
+    moved = (std::sqrt(last_max_disp2_) + dt_ * std::sqrt(lookahead_max_v2_)) * (1.0 + 1e-9) +
                          dt_ * norm(box_.length_rate());
     without_barrier = !neighbors_.exceeds_skin(moved * moved, box_);
   }
   if (without_barrier) {
+    plan.closed_since_build_m = closed_since_build(moved * moved);
     if (halo_ready_.size() < static_cast<std::size_t>(threads)) halo_ready_ = std::vector<HaloReady>(static_cast<std::size_t>(threads));
     if (plan.balance) drift_began_s_.resize(static_cast<std::size_t>(threads));
     plan.after_own_drift = plan.balance;
@@ -375,11 +387,13 @@ void Simulation::step() {
       const int me = static_cast<int>(t), team = static_cast<int>(nt);
       // A short spin (that thread writes them first thing), then yielding the CPU: where another
       // job shares it, that thread may be waiting for this one's CPU.
-      if (plan.use_halo)
+      if (plan.use_halo) {
         for (int u = me + 1; u < team; ++u)
-          for (int spins = 0; halo_ready_[static_cast<std::size_t>(u)].step.load(std::memory_order_acquire) != step_; ++spins)
+          for (int spins = 0; halo_ready_[static_cast<std::size_t>(u)].step.load(std::memory_order_acquire) != step_; ++spins) {
             if (spins < 4096) __builtin_ia32_pause();
             else std::this_thread::yield();
+          }
+      }
       if (me == 0) t_pass = omp_get_wtime();
       pass_in_team(plan, me, team, t_gather, true);
       if (kinetic_wanted)
@@ -441,7 +455,8 @@ void Simulation::step() {
       t_forces = omp_get_wtime();
       timings_.neighbor_s += t_forces - t_drifted;
     }
-    compute_forces(dt_, false, half, true, t_forces);  // includes the second half kick (and times its phases)
+    // Includes the second half kick (and times its phases).
+    compute_forces(dt_, false, half, true, t_forces, closed_since_build(max_disp2));
   }
   ++timings_.steps;
   if (without_barrier && passed) ++timings_.steps_after_own_drift;

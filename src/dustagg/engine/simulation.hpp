@@ -158,6 +158,9 @@ class Simulation {
   const std::vector<double>& thread_shares() const { return thread_share_; }
   void set_thread_shares(std::vector<double> shares);
   const VerletList& neighbor_list() const { return neighbors_; }
+  // How many tests of a pair apart its gap at the list's build made unneeded, over every pass
+  // (EngineTuning::skip_pairs_apart_by_their_gap).
+  std::uint64_t pairs_apart_skipped() const { return pairs_apart_skipped_; }
   // Wall-clock time by part of the step, over every step() this object took (step_timings.hpp).
   const StepTimings& timings() const { return timings_; }
 
@@ -179,7 +182,8 @@ class Simulation {
   // then v += F kick_dt / m and omega += T kick_dt / I (the integrator's closing half kick).
   // forces_zeroed: every force and torque is zero already (the drift zeroes them).
   // timed_from >= 0: a step's pass, which started at that omp_get_wtime(): timed into timings_.
-  void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0, bool forces_zeroed = false, double timed_from = -1.0);
+  void compute_forces(double dt_drift, bool initial, double kick_dt = 0.0, bool forces_zeroed = false, double timed_from = -1.0,
+                      double closed_since_build_m = std::numeric_limits<double>::infinity());
   // compute_forces in its parts, so that a step can run them inside one parallel region with
   // its drift: the serial set-up (the balancer, the ownership, the scratch), phase 1 for the
   // blocks of thread t, phase 2 for one member of the team, both for one member of a team
@@ -192,6 +196,10 @@ class Simulation {
     double dt_drift = 0.0, kick_dt = 0.0;
     bool after_own_drift = false;  // each thread's pass follows its own drift without a barrier (set by step())
     std::uint64_t serial = 0;      // the pass's number (pass_serial_)
+    // At most how far any pair has closed since the list's build (VerletList::
+    // closing_since_build, widened by a rounding margin): a pair apart whose gap at the build
+    // (pair_gap_m_) exceeds it is still apart. Infinity: every pair apart is tested.
+    double closed_since_build_m = std::numeric_limits<double>::infinity();
   };
   PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
   void pass_blocks_of(const PassPlan& plan, int t);
@@ -309,8 +317,16 @@ class Simulation {
     physics::ContactEnergy energy;
     Sym3 virial{};
     double boundary_power = 0.0;
+    std::uint64_t apart_skipped = 0;  // pairs apart whose gap left them untested
   };
   std::vector<BlockSums> block_sums_;
+  // Per pair of the list: its distance at the build less the distance at which it touches
+  // (r_i + r_j) [m]; negative for pairs that touched. Read for pairs apart only.
+  std::vector<double> pair_gap_m_;
+  std::uint64_t pairs_apart_skipped_ = 0;  // pair tests the gaps made unneeded, over every pass
+  // The closing bound of a pass after a drift whose largest displacement since the build is
+  // sqrt(max_disp2): VerletList::closing_since_build, widened for rounding (infinity when off).
+  double closed_since_build(double max_disp2) const;
   struct PairOutcome {  // what evaluate_pair() finds for one pair
     Vec3 r12;
     physics::ContactForces forces;

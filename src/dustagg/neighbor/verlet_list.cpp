@@ -234,9 +234,12 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
   ++builds_;
 }
 
+double VerletList::closing_since_build(double max_displacement2, const PeriodicBox& box) const {
+  return 2.0 * std::sqrt(max_displacement2) + norm(box.length() - length_at_build_);
+}
+
 bool VerletList::exceeds_skin(double max_displacement2, const PeriodicBox& box) const {
-  const double box_change = norm(box.length() - length_at_build_);
-  return 2.0 * std::sqrt(max_displacement2) + box_change >= skin_;
+  return closing_since_build(max_displacement2, box) >= skin_;
 }
 
 std::vector<NeighborPair> all_pairs_within(const std::vector<Vec3>& x, const PeriodicBox& box,

@@ -45,6 +45,10 @@ class VerletList {
   bool valid_for(std::size_t n_particles) const { return n_particles == x_at_build_.size(); }
   const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
   bool exceeds_skin(double max_displacement2, const PeriodicBox& box) const;
+  // At most how far two monomers of a pair can have closed since the build, where none has
+  // moved by more than sqrt(max_displacement2) (minimum image) and the box changed as it did:
+  // twice the displacement and the change of the box's sides [m].
+  double closing_since_build(double max_displacement2, const PeriodicBox& box) const;
 
   const std::vector<NeighborPair>& pairs() const { return pairs_; }
   // The list before the last build (empty before the second): what per-pair state is carried
