@@ -12,11 +12,17 @@ Writes, in DIR (default: this folder):
              stretch, up to the maximum and up to the end (phi = 0.04);
   fig10.csv  seed 1: N(r < r_in) at r_in = 2-4 r0 and 8 r0 to half the box, with the local
              fractal dimension d ln N / d ln r_in fitted in both ranges, per snapshot;
-  fig03_n16384.csv  as fig03.csv at the paper's N = 16384: the phi_init = 0.1 stretches of
-             studies/fig05_phi_init (seeds 1-5, stretched from a settled snapshot of a
-             compression to phi = 0.5) and of n16384/ (seeds 6-10, compressed straight to
-             0.1: sweep_n16384.toml), by the default protocol, each stopped once its stress
-             stayed below half its maximum for 10% of strain."""
+  fig03_n16384.csv  as fig03.csv at the paper's N = 16384: ten BCCAs compressed straight
+             to phi_init = 0.1 and stretched by the default protocol (n16384/,
+             sweep_n16384.toml), each stopped once its stress stayed below half its maximum
+             for 10% of strain;
+  compression_history.csv  per seed, P_max after two compressions of the same BCCA that
+             differ below phi = 0.05 only: the default's (the face speed's floor at
+             c_s,eff(0.05), half the target) and one with the floor at c_s,eff(0.005), as a
+             compression to phi = 0.5 with a snapshot at 0.01 has it; at N = 4096 (runs/
+             against floor_0.005/) and at N = 16384 (n16384/ against the phi_init = 0.1
+             runs of studies/fig05_phi_init, which also landed on snapshots at 0.01, 0.02
+             and 0.05 on the way)."""
 import glob
 import json
 import math
@@ -126,6 +132,22 @@ def fig10(root):
 
 
 
+def compression_history(rs, large):
+    """Per seed: P_max by the default compression and by one whose floor is c_s,eff(0.005)."""
+    slow_small = {seed_of(r): r for r in runs(os.path.join(HERE, "floor_0.005"))}
+    slow_large = {seed_of(r): r for r in runs(os.path.join(HERE, "..", "fig05_phi_init")) if abs(r.phi_init - 0.1) < 1e-6}
+    rows = []
+    for n, default, slow in ((4096, rs, slow_small), (16384, large, slow_large)):
+        for r in default:
+            other = slow.get(seed_of(r))
+            if other is None:
+                continue
+            rows.append({"N": n, "seed": seed_of(r), "P_max_default_Pa": round(r.tensile_strength, 1),
+                         "P_max_floor_0.005_Pa": round(other.tensile_strength, 1),
+                         "slow_over_default": round(other.tensile_strength / r.tensile_strength, 4)})
+    return rows
+
+
 def plot(rs, curves, png, large=()):
     import matplotlib
     matplotlib.use("Agg")
@@ -203,8 +225,15 @@ def main():
     t3 = fig03(rs)
     dustagg.write_csv(os.path.join(args.out, "fig03.csv"), t3)
     dustagg.write_csv(os.path.join(args.out, "fig09.csv"), fig09(rs))
-    large = ([r for r in runs(os.path.join(HERE, "..", "fig05_phi_init")) if abs(r.phi_init - 0.1) < 1e-6]
-             + runs(os.path.join(HERE, "n16384")))
+    large = runs(os.path.join(HERE, "n16384"))
+    history = compression_history(rs, large)
+    if history:
+        dustagg.write_csv(os.path.join(args.out, "compression_history.csv"), history)
+        for n in (4096, 16384):
+            q = [r["slow_over_default"] for r in history if r["N"] == n]
+            if q:
+                print(f"N = {n}: P_max with the floor at c_s,eff(0.005) over the default's: {statistics.mean(q):.3f} "
+                      f"+- {statistics.stdev(q) / math.sqrt(len(q)) if len(q) > 1 else 0.0:.3f} (standard error, {len(q)} seeds)")
     if large:
         t3_large = fig03(large)
         dustagg.write_csv(os.path.join(args.out, "fig03_n16384.csv"), t3_large)
