@@ -21,8 +21,8 @@ Writes, in DIR (default: this folder):
              c_s,eff(0.05), half the target) and one with the floor at c_s,eff(0.005), as a
              compression to phi = 0.5 with a snapshot at 0.01 has it; at N = 4096 (runs/
              against floor_0.005/) and at N = 16384 (n16384/ against the phi_init = 0.1
-             runs of studies/fig05_phi_init, which also landed on snapshots at 0.01, 0.02
-             and 0.05 on the way)."""
+             runs of studies/fig05_phi_init, seeds 1-5, which also landed on snapshots at
+             0.01, 0.02 and 0.05 on the way, and against n16384_floor/, seeds 6-10)."""
 import glob
 import json
 import math
@@ -136,6 +136,7 @@ def compression_history(rs, large):
     """Per seed: P_max by the default compression and by one whose floor is c_s,eff(0.005)."""
     slow_small = {seed_of(r): r for r in runs(os.path.join(HERE, "floor_0.005"))}
     slow_large = {seed_of(r): r for r in runs(os.path.join(HERE, "..", "fig05_phi_init")) if abs(r.phi_init - 0.1) < 1e-6}
+    slow_large.update({seed_of(r): r for r in runs(os.path.join(HERE, "n16384_floor"))})  # seeds 6-10
     rows = []
     for n, default, slow in ((4096, rs, slow_small), (16384, large, slow_large)):
         for r in default:
