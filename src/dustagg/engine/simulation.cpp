@@ -326,8 +326,7 @@ void Simulation::step() {
   if (one_region && settings_.tuning.pass_after_own_drift && (plan.use_halo || !plan.any_shared) &&
       lookahead_step_ == step_ && lookahead_kick_dt_ == half && std::isfinite(lookahead_max_v2_) &&
       dt_ * dt_ * lookahead_max_v2_ < limit * limit * min_radius_ * min_radius_ * (1.0 - 1e-6)) {
-    moved = (std::sqrt(last_max_disp2_) + dt_ * std::sqrt(lookahead_max_v2_)) * (1.0 + 1e-9) +
-                         dt_ * norm(box_.length_rate());
+    moved = (std::sqrt(last_max_disp2_) + dt_ * std::sqrt(lookahead_max_v2_)) * (1.0 + 1e-9) + dt_ * norm(box_.length_rate());
     without_barrier = !neighbors_.exceeds_skin(moved * moved, box_);
   }
   if (without_barrier) {
