@@ -588,7 +588,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     }
     if (kick_dt != 0.0 && !look_ahead && any_shared)
       for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
-        if (any_shared && shared_[i]) continue;
+        if (shared_[i]) continue;
         p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
         p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
       }
