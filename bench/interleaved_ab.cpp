@@ -14,7 +14,9 @@
 // threads, other threads' monomers read in place and the shared ones gathered by an even
 // split, against the halo copy and the owners' gather), "ahead" (2 threads, the barrier
 // between the drift and the pass in every step, against the pass after each thread's own
-// drift where the look-ahead allows it), "batch"
+// drift where the look-ahead allows it), "mirror" (2 threads, the crossing pairs stepped by the
+// earlier thread alone, their forces on the later thread's monomers gathered from slots,
+// against both threads stepping them, each for its own monomer), "batch"
 // (batch_contact_pass off against on), "prefetch" (the second monomers' prefetch never
 // against always; the other variants use the default). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
@@ -62,6 +64,7 @@ struct Variant {
   bool halo = EngineTuning{}.halo_copy;
   bool owner_gathers = EngineTuning{}.owner_gathers;
   bool after_own_drift = EngineTuning{}.pass_after_own_drift;
+  bool mirrors = EngineTuning{}.mirror_crossing_pairs;
   int id = 0;  // 0: A, 1: B
 };
 
@@ -88,7 +91,8 @@ Simulation load(int n, const SimulationSettings& s) {
 
 double seconds_for(Simulation& sim, int steps, const Variant& v) {
   omp_set_num_threads(v.threads);
-  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region, v.halo, v.owner_gathers, v.after_own_drift);
+  sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region, v.halo, v.owner_gathers, v.after_own_drift,
+                                 v.mirrors);
   sim.set_thread_shares(v.balance ? balanced_split[v.id] : std::vector<double>{});
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
@@ -189,7 +193,7 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|halo|ahead|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|halo|ahead|mirror|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -220,11 +224,15 @@ int main(int argc, char** argv) {
   } else if (variant == "ahead") {
     a.threads = b.threads = 2;
     a.after_own_drift = false;
+  } else if (variant == "mirror") {
+    a.threads = b.threads = 2;
+    a.mirrors = false;
+    b.mirrors = true;
   } else if (variant == "prefetch") {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, halo, ahead, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, halo, ahead, mirror, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::aggregate_settings();
@@ -270,5 +278,10 @@ int main(int argc, char** argv) {
   if (two_threads)
     std::printf("a cache line between the two threads and back: %.0f ns before, %.0f ns after\n", round_trip_before,
                 line_round_trip_ns());
+  if (variant == "mirror") {  // one more step of B for each copy (the same trajectory), for its ownership
+    for (Simulation& sim : sims) seconds_for(sim, 1, b);
+    std::printf("crossing pairs stepped by both threads: %zu of the list's %zu\n", sims[0].mirrored_pairs(),
+                sims[0].neighbor_list().pairs().size());
+  }
   return check_same_trajectory(sims);
 }

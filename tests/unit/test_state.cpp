@@ -170,6 +170,16 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
     in_place.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from,
                                         true, true, false, false);
     in_place.run(400);
+    // The crossing pairs stepped by the earlier thread alone, their forces on the later
+    // thread's monomers gathered from slots, rather than by both threads.
+    Simulation slots = make(true);
+    slots.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from, true,
+                                     true, true, true, true, false);
+    slots.run(400);
+    EXPECT_GT(balanced.mirrored_pairs(), 0u) << threads;
+    EXPECT_EQ(balanced.timings().shared_gather_s, 0.0) << threads;  // nothing left to gather
+    EXPECT_EQ(slots.mirrored_pairs(), 0u) << threads;
+    EXPECT_GT(slots.timings().shared_gather_s, 0.0) << threads;
     // A thread left without pairs gets work back from the balancer.
     Simulation recovering = make(true);
     recovering.set_thread_shares(splits[1]);  // the first thread has none
@@ -178,7 +188,7 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
     EXPECT_FALSE(balanced.thread_shares().empty()) << "the balancer never moved the split on " << threads << " threads";
     ASSERT_EQ(recovering.thread_shares().size(), static_cast<std::size_t>(threads));
     EXPECT_GT(recovering.thread_shares()[0], 0.1) << threads;
-    for (const Simulation* s : {&many, &balanced, &separate, &in_place}) {
+    for (const Simulation* s : {&many, &balanced, &separate, &in_place, &slots}) {
       expect_identical(one.capture(), s->capture());
       EXPECT_TRUE(same_bits(one.elastic_energy(), s->elastic_energy())) << threads;
       EXPECT_TRUE(same_bits(one.stress()[0], s->stress()[0])) << threads;
@@ -189,14 +199,15 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
 
 // A stress read every step (as a stretch and a compression read it): on several threads each
 // thread then sums its blocks' kinetic tensor inside the step, and every step's stress has
-// the one-thread bits, with the owners' gather and, summed apart, without it.
+// the one-thread bits: with the crossing pairs mirrored, and with their slots gathered by
+// the owners or, the kinetic tensor summed apart, by an even split.
 TEST(State, TheStressReadEveryStepIsTheSameOnAnyThreadCount) {
   const int before = omp_get_max_threads();
-  auto stresses = [](int threads, bool owner_gathers) {
+  auto stresses = [](int threads, bool owner_gathers, bool mirrors) {
     omp_set_num_threads(threads);
     Simulation sim = fixtures::stretched_cluster(1100, 29);
     sim.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from, true, true,
-                                   true, owner_gathers);
+                                   true, owner_gathers, EngineTuning{}.pass_after_own_drift, mirrors);
     std::vector<Sym3> out;
     for (int step = 0; step < 300; ++step) {
       sim.step();
@@ -204,10 +215,10 @@ TEST(State, TheStressReadEveryStepIsTheSameOnAnyThreadCount) {
     }
     return out;
   };
-  const std::vector<Sym3> one = stresses(1, true);
+  const std::vector<Sym3> one = stresses(1, true, true);
   for (int threads : {2, 3})
-    for (bool owner_gathers : {true, false}) {
-      const std::vector<Sym3> many = stresses(threads, owner_gathers);
+    for (auto [owner_gathers, mirrors] : {std::pair{true, true}, std::pair{true, false}, std::pair{false, false}}) {
+      const std::vector<Sym3> many = stresses(threads, owner_gathers, mirrors);
       for (std::size_t k = 0; k < one.size(); ++k)
         for (int c = 0; c < 6; ++c)
           ASSERT_TRUE(same_bits(one[k][c], many[k][c])) << threads << " threads, step " << k << ", component " << c;

@@ -57,7 +57,10 @@ TEST(StepTimings, EveryPartOfEveryStepIsCountedOnce) {
       EXPECT_EQ(t.shared_gather_s, 0.0);  // nothing is shared on one thread
       EXPECT_EQ(t.slowest_thread_busy_s, t.thread_busy_s[0]);
     } else {
-      EXPECT_GT(t.shared_gather_s, 0.0);  // the two halves of one cluster share monomers
+      // The two halves of one cluster have pairs across the split, which both threads step
+      // (mirror_crossing_pairs): nothing is gathered (the gather's timing: State tests).
+      EXPECT_GT(sim.mirrored_pairs(), 0u);
+      EXPECT_EQ(t.shared_gather_s, 0.0);
     }
     // The difference of two readings is what the steps between them took.
     const StepTimings first = t;

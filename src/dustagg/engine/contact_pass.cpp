@@ -46,37 +46,44 @@ template <bool kUniform>
 
 }  // namespace
 
-// Whether pair k, not bonded, lies beyond the distance at which it forms a contact (its radii,
-// with the set-up's tolerance in an initial pass): then it adds nothing to the pass.
-// A second monomer of another thread's is read from the halo: its line in place is the one
-// its own thread writes in the next drift, and a read here would pull it across the cores.
-inline bool Simulation::apart(std::size_t k, bool initial, std::uint32_t remote_from) const {
-  const NeighborPair& pr = neighbors_.pairs()[k];
+// Whether pair q of the run, not bonded, lies beyond the distance at which it forms a contact
+// (its radii, with the set-up's tolerance in an initial pass): then it adds nothing to the pass.
+// A monomer of another thread's is read from the halo: its line in place is the one its own
+// thread writes in the next drift, and a read here would pull it across the cores.
+template <bool kMirror>
+inline bool Simulation::apart(const PairRun& run, std::size_t q, bool initial) const {
+  const NeighborPair& pr = run.pairs[q];
   const double reach = (p_.radius[pr.i] + p_.radius[pr.j]) * (1.0 + (initial ? settings_.initial_contact_tolerance : 0.0));
-  const HaloEntry* h = halo_of(pr.j, remote_from);
-  return norm2(box_.minimum_image(p_.x[pr.i] - (h ? h->x : p_.x[pr.j])).dr) > reach * reach;
+  const HaloEntry* h1 = kMirror ? first_halo_of(run, pr.i) : nullptr;
+  const HaloEntry* h2 = halo_of(pr.j, run.remote_from);
+  return norm2(box_.minimum_image((h1 ? h1->x : p_.x[pr.i]) - (h2 ? h2->x : p_.x[pr.j])).dr) > reach * reach;
 }
 
 // One pair: rotate the pointers of a bonded pair over the drift, break, clamp, form, and
 // evaluate its forces. Returns true when the pair contributes forces; `out.lost` is always set.
 // Not inlined into the pass: its summation loop then holds no call (contact_pass's chunks).
-[[gnu::noinline]] bool Simulation::evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out,
-                                                 std::uint32_t remote_from) {
+[[gnu::noinline]] bool Simulation::evaluate_pair(const PairRun& run, std::size_t q, double dt_drift, bool initial,
+                                                 PairOutcome& out) {
   out.lost = {};
-  const NeighborPair& pr = neighbors_.pairs()[k];
+  const NeighborPair& pr = run.pairs[q];
+  ContactTable& contacts = *run.table;
   const std::uint32_t i = pr.i, j = pr.j;
   // Most listed pairs are apart and stay apart: one comparison settles them.
-  const bool bonded = contacts_.bonded(k);
-  if (!bonded && apart(k, initial, remote_from)) return false;
-  const HaloEntry* h = halo_of(j, remote_from);
+  const bool bonded = contacts.bonded(q);
+  if (!bonded && (run.first_from_halo ? apart<true>(run, q, initial) : apart<false>(run, q, initial))) return false;
+  const HaloEntry* h1 = first_halo_of(run, i);
+  const HaloEntry* h = halo_of(j, run.remote_from);
+  const Vec3& x_i = h1 ? h1->x : p_.x[i];
+  const Vec3& v_i = h1 ? h1->v : p_.v[i];
+  const Vec3& omega_i = h1 ? h1->omega : p_.omega[i];
   const Vec3& x_j = h ? h->x : p_.x[j];
   const Vec3& v_j = h ? h->v : p_.v[j];
   const Vec3& omega_j = h ? h->omega : p_.omega[j];
-  const ImageVector im = box_.minimum_image(p_.x[i] - x_j);
+  const ImageVector im = box_.minimum_image(x_i - x_j);
   const std::size_t table = p_.species[i] * n_species_ + p_.species[j];
   const PairConstants& pc = pair_table_[table];
-  const PairGeometry g{im.dr, box_.image_velocity(p_.v[i] - v_j, im.shift), p_.radius[i], p_.radius[j]};
-  ContactState s = contacts_.state(k);  // stored back below wherever the pair stays or becomes a contact
+  const PairGeometry g{im.dr, box_.image_velocity(v_i - v_j, im.shift), p_.radius[i], p_.radius[j]};
+  ContactState s = contacts.state(q);  // stored back below wherever the pair stays or becomes a contact
   out.r12 = g.r12;
   out.boundary_power = 0.0;
   const bool across = (im.shift[0] | im.shift[1] | im.shift[2]) != 0;
@@ -85,7 +92,7 @@ inline bool Simulation::apart(std::size_t k, bool initial, std::uint32_t remote_
   if (bonded && !settings_.tuning.plain_contact_pass) {
     // The fast path: the whole step of the contact in one pass (contact_step.hpp).
     const physics::BondedStep r =
-        physics::step_bonded_contact(pc, damping_table_[table], g, p_.omega[i], omega_j, dt_drift, s);
+        physics::step_bonded_contact(pc, damping_table_[table], g, omega_i, omega_j, dt_drift, s);
     out.lost.sliding = r.loss.sliding;
     out.lost.rolling = r.loss.rolling;
     out.lost.twisting = r.loss.twisting;
@@ -93,10 +100,10 @@ inline bool Simulation::apart(std::size_t k, bool initial, std::uint32_t remote_
       out.lost.normal = r.normal_loss;
       out.lost.normal_breaking = r.normal_loss;
       out.lost.contacts_broken = 1.0;
-      contacts_.set_bonded(k, false);
+      contacts.set_bonded(q, false);
       return false;
     }
-    contacts_.set_state(k, s);
+    contacts.set_state(q, s);
     out.forces = r.forces;
     out.lost.damping = r.forces.damping_power * dt_drift;
     if (across) out.boundary_power = boundary_power(out.forces.force_on_1);
@@ -108,7 +115,7 @@ inline bool Simulation::apart(std::size_t k, bool initial, std::uint32_t remote_
   const double dist = norm(g.r12);
   const double delta = g.r1 + g.r2 - dist;
   if (bonded) {
-    physics::advance_contact_state(s, p_.omega[i], omega_j, physics::midstep_normal(g, dt_drift), dt_drift);
+    physics::advance_contact_state(s, omega_i, omega_j, physics::midstep_normal(g, dt_drift), dt_drift);
     if (physics::is_broken(pc, delta)) {
       // Breaking releases what the contact held: the JKR energy at the breaking point (the
       // last point of the branch) and whatever the springs stored.
@@ -119,7 +126,7 @@ inline bool Simulation::apart(std::size_t k, bool initial, std::uint32_t remote_
       out.lost.sliding = springs.sliding;
       out.lost.rolling = springs.rolling;
       out.lost.twisting = springs.twisting;
-      contacts_.set_bonded(k, false);
+      contacts.set_bonded(q, false);
       return false;
     }
     const physics::InelasticLoss loss = physics::apply_inelastic_clamps(pc, g, s);
@@ -132,12 +139,12 @@ inline bool Simulation::apart(std::size_t k, bool initial, std::uint32_t remote_
     // Forming: the JKR energy drops from 0 (apart) to U(delta) < 0 with no change of kinetic
     // energy; the drop is the snap-in loss.
     s = physics::new_contact_state(g.r12 / dist);
-    contacts_.set_bonded(k, true);
+    contacts.set_bonded(q, true);
     out.lost.normal = -physics::jkr_normal_energy(pc, std::max(delta, -pc.delta_c));
     out.lost.contacts_formed = 1.0;
   }
   out.forces = physics::contact_forces(pc, damping_table_[table], g, s);  // updates the JKR warm start
-  contacts_.set_state(k, s);
+  contacts.set_state(q, s);
   out.lost.damping = out.forces.damping_power * dt_drift;
   if (across) out.boundary_power = boundary_power(out.forces.force_on_1);
   return true;
@@ -173,6 +180,10 @@ std::vector<std::size_t> Simulation::split_blocks(int threads) const {
 // whose first particle it owns; a particle is "shared" when some pair whose first particle
 // belongs to another thread also touches it. Every other particle receives all its pairs
 // from its own thread, in pair order.
+// With mirrors (mirror_crossing_pairs) nothing is shared: the thread of a crossing pair's
+// second monomer steps the pair again, first in its pass, so that this monomer too receives
+// all its pairs from its own thread in pair order (its crossing pairs come first in the list);
+// both monomers of a crossing pair get halo entries, for the other thread's reads.
 void Simulation::assign_owners(int threads) {
   const std::size_t n = p_.size();
   owners_for_threads_ = threads;
@@ -188,13 +199,19 @@ void Simulation::assign_owners(int threads) {
   shared_.assign(n, 0);
   shared_particles_.clear();
   const auto& pairs = neighbors_.pairs();
+  mirrors_assigned_ = threads > 1 && settings_.tuning.mirror_crossing_pairs && settings_.tuning.halo_copy;
+  std::vector<std::uint8_t> in_halo(mirrors_assigned_ ? n : 0, 0);
   for (const NeighborPair& pr : pairs)
-    if (owner_of[pr.i] != owner_of[pr.j]) shared_[pr.j] = 1;
-  // Where each shared particle is in shared_particles_, plus one.
+    if (owner_of[pr.i] != owner_of[pr.j]) {
+      if (mirrors_assigned_) in_halo[pr.i] = in_halo[pr.j] = 1;
+      else shared_[pr.j] = 1;
+    }
+  const std::vector<std::uint8_t>& has_entry = mirrors_assigned_ ? in_halo : shared_;
+  // Where each shared particle (with mirrors: each with a halo entry) is in shared_particles_, plus one.
   shared_index_.resize(n);
   std::uint32_t count = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (shared_[i]) {
+    if (has_entry[i]) {
       shared_particles_.push_back(static_cast<std::uint32_t>(i));
       shared_index_[i] = ++count;
     }
@@ -206,6 +223,7 @@ void Simulation::assign_owners(int threads) {
         std::lower_bound(shared_particles_.begin(), shared_particles_.end(), first) - shared_particles_.begin());
   }
   halo_.resize(shared_particles_.size());
+  assign_mirrors(threads, owner_of);
   // Each thread's pairs with a slot, in pair order: a pair's slot is work_[its place here],
   // so that the slots one core writes and the other reads lie in as few lines as they fill
   // (slots by pair index spread them over a line each).
@@ -221,7 +239,7 @@ void Simulation::assign_owners(int threads) {
   // and slots for the pairs' forces. One thread shares nothing and needs neither.
   shared_pairs_start_.assign(shared_particles_.size() + 1, 0);
   shared_pairs_.clear();
-  if (shared_particles_.empty()) return;
+  if (shared_particles_.empty() || mirrors_assigned_) return;
   work_.resize(slot_pairs_.size());
   std::vector<std::uint32_t> slot_of_pair(pairs.size(), UINT32_MAX);
   for (std::size_t w = 0; w < slot_pairs_.size(); ++w) slot_of_pair[slot_pairs_[w]] = static_cast<std::uint32_t>(w);
@@ -236,6 +254,35 @@ void Simulation::assign_owners(int threads) {
     if (shared_[pairs[k].i]) shared_pairs_[fill[shared_index_[pairs[k].i] - 1]++] = {slot_of_pair[k], 1};
     if (shared_[pairs[k].j]) shared_pairs_[fill[shared_index_[pairs[k].j] - 1]++] = {slot_of_pair[k], 0};
   }
+}
+
+// Thread t's mirrors, in pair order, with their states copied from the table (the copy is
+// then stepped in every pass as the table is, from the same values: it stays the same).
+void Simulation::assign_mirrors(int threads, const std::vector<int>& owner_of) {
+  const auto& pairs = neighbors_.pairs();
+  mirrors_of_thread_.assign(static_cast<std::size_t>(threads) + 1, 0);
+  mirror_pairs_.clear();
+  mirror_k_.clear();
+  if (mirrors_assigned_) {
+    for (const NeighborPair& pr : pairs)
+      if (owner_of[pr.i] != owner_of[pr.j]) ++mirrors_of_thread_[static_cast<std::size_t>(owner_of[pr.j]) + 1];
+    for (std::size_t t = 1; t < mirrors_of_thread_.size(); ++t) mirrors_of_thread_[t] += mirrors_of_thread_[t - 1];
+    mirror_pairs_.resize(mirrors_of_thread_.back());
+    mirror_k_.resize(mirrors_of_thread_.back());
+    std::vector<std::size_t> fill(mirrors_of_thread_.begin(), mirrors_of_thread_.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (owner_of[pairs[k].i] != owner_of[pairs[k].j]) {
+        const std::size_t m = fill[static_cast<std::size_t>(owner_of[pairs[k].j])]++;
+        mirror_pairs_[m] = pairs[k];
+        mirror_k_[m] = static_cast<std::uint32_t>(k);
+      }
+  }
+  mirror_contacts_.assign(mirror_k_.size());
+  for (std::size_t m = 0; m < mirror_k_.size(); ++m)
+    if (contacts_.bonded(mirror_k_[m])) {
+      mirror_contacts_.set_bonded(m, true);
+      mirror_contacts_.set_state(m, contacts_.state(mirror_k_[m]));
+    }
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {
@@ -284,17 +331,20 @@ double Simulation::boundary_power_of(const Vec3& f, const std::array<int, 3>& sh
   return f.x * (shift[0] * rate.x) + f.y * (shift[1] * rate.y) + f.z * (shift[2] * rate.z);
 }
 
-void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
-                            physics::BondedBatch& slips, int* slip_lane_of, std::uint32_t remote_from) {
-  const auto& pairs = neighbors_.pairs();
+template <bool kMirror>
+void Simulation::step_batch(const PairRun& run, std::size_t k_first, std::size_t k_last, double dt_drift,
+                            physics::BondedBatch& batch, physics::BondedBatch& slips, int* slip_lane_of) {
+  const NeighborPair* pairs = run.pairs;
+  ContactTable& states = *run.table;  // the run's states (the table's or a mirror copy)
+  const std::uint32_t remote_from = run.remote_from;
   const int n = static_cast<int>(k_last - k_first);
   // One species: one set of pair constants and equal radii for every lane (set once, in
   // pass_blocks_of); several: each lane its own (the per-lane batch).
   const bool per_lane = n_species_ > 1;
   // The next chunk's states, which the batch reads and writes after this one: a prefetch
   // into the cache while this chunk runs (the table outgrows the cache for N >~ 10^4).
-  if (k_last + physics::BondedBatch::kCapacity <= contacts_.size()) {
-    const physics::ContactStateArrays next = contacts_.states_from(k_last);
+  if (k_last + physics::BondedBatch::kCapacity <= states.size()) {
+    const physics::ContactStateArrays next = states.states_from(k_last);
     for (int l = 0; l < physics::BondedBatch::kCapacity; l += 8)
       for (double* a : {next.n1x, next.n1y, next.n1z, next.n2x, next.n2y, next.n2z, next.twist, next.x_jkr})
         __builtin_prefetch(a + l, 1);
@@ -302,18 +352,19 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
   for (int l = 0; l < n; ++l) {
     const std::size_t k = k_first + static_cast<std::size_t>(l);
     // A pair apart keeps its lane, skipped (its state is not touched).
-    const bool bonded = contacts_.bonded(k);
+    const bool bonded = states.bonded(k);
     batch.in_contact[l] = bonded ? 1.0 : 0.0;
     if (!bonded) continue;
     const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-    // A second monomer of another thread's is read from its copy in the halo (the same values).
+    // A monomer of another thread's is read from its copy in the halo (the same values).
+    const HaloEntry* h1 = kMirror ? first_halo_of(run, i) : nullptr;
     const HaloEntry* h = halo_of(j, remote_from);
     // The batch takes the minimum image and the image velocity as evaluate_pair() does.
-    const Vec3 dx = p_.x[i] - (h ? h->x : p_.x[j]);
-    const Vec3 dv = p_.v[i] - (h ? h->v : p_.v[j]);
+    const Vec3 dx = (h1 ? h1->x : p_.x[i]) - (h ? h->x : p_.x[j]);
+    const Vec3 dv = (h1 ? h1->v : p_.v[i]) - (h ? h->v : p_.v[j]);
     batch.rx[l] = dx.x; batch.ry[l] = dx.y; batch.rz[l] = dx.z;
     batch.vx[l] = dv.x; batch.vy[l] = dv.y; batch.vz[l] = dv.z;
-    const Vec3& w1 = p_.omega[i];
+    const Vec3& w1 = h1 ? h1->omega : p_.omega[i];
     const Vec3& w2 = h ? h->omega : p_.omega[j];
     batch.w1x[l] = w1.x; batch.w1y[l] = w1.y; batch.w1z[l] = w1.z;
     batch.w2x[l] = w2.x; batch.w2y[l] = w2.y; batch.w2z[l] = w2.z;
@@ -325,9 +376,9 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
     }
   }
   if (per_lane)
-    physics::step_bonded_batch_in_box_per_lane(dt_drift, batch, contacts_.states_from(k_first), n, box_.length(), box_.length_rate());
+    physics::step_bonded_batch_in_box_per_lane(dt_drift, batch, states.states_from(k_first), n, box_.length(), box_.length_rate());
   else
-    physics::step_bonded_batch_in_box(pair_table_[0], damping_table_[0], dt_drift, batch, contacts_.states_from(k_first), n,
+    physics::step_bonded_batch_in_box(pair_table_[0], damping_table_[0], dt_drift, batch, states.states_from(k_first), n,
                                       box_.length(), box_.length_rate());
   // The contacts whose one event is a rolling slip, again from their states before the step
   // (which the batch left in the table).
@@ -336,7 +387,7 @@ void Simulation::step_batch(std::size_t k_first, std::size_t k_last, double dt_d
     if (batch.needs_scalar[l] != 2.0) continue;
     slips.copy_lane_geometry(m, batch, l);
     if (per_lane) slips.copy_lane_constants(m, batch, l);
-    slips.set_state(m, contacts_.state(k_first + static_cast<std::size_t>(l)));
+    slips.set_state(m, states.state(k_first + static_cast<std::size_t>(l)));
     slip_lane_of[l] = m++;
   }
   if (m > 0) {
@@ -376,7 +427,10 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
     }
   }
   if (owners_for_threads_ != threads) assign_owners(threads);
-  const bool any_shared = !shared_particles_.empty();
+  // With mirrors the particles with halo entries are listed as the shared are, but none is
+  // shared: nothing to gather.
+  const bool mirrors = mirrors_assigned_ && !shared_particles_.empty();
+  const bool any_shared = !mirrors_assigned_ && !shared_particles_.empty();
   // The batch path: one species with one set of pair constants, several with each lane's own.
   const bool use_batch = settings_.tuning.batch_contact_pass && !settings_.tuning.plain_contact_pass &&
                          (n_species_ == 1 || settings_.tuning.batch_unlike_monomers);
@@ -390,10 +444,12 @@ Simulation::PassPlan Simulation::plan_pass(double dt_drift, bool initial, double
   // scatter.
   const std::size_t nblocks = block_begin_.size() - 1;
   block_sums_.resize(nblocks);
-  const bool use_halo = any_shared && settings_.tuning.halo_copy;
+  const bool use_halo = (any_shared && settings_.tuning.halo_copy) || mirrors;
   const bool owner_gathers = any_shared && settings_.tuning.owner_gathers;
-  return PassPlan{threads, balance, timed, time_threads, any_shared, use_batch, use_halo, owner_gathers, initial, forces_zeroed, dt_drift, kick_dt,
-                  false, pass_serial_};
+  PassPlan plan{threads, balance, timed, time_threads, any_shared, use_batch, use_halo, owner_gathers, initial, forces_zeroed, dt_drift, kick_dt,
+                false, pass_serial_};
+  plan.mirrors = mirrors;
+  return plan;
 }
 
 // Phase 1 for the blocks that thread t owns (whichever team member runs it).
@@ -420,6 +476,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   if (use_batch && n_species_ == 1)  // one species: every lane has the same radii
     for (int l = 0; l < physics::BondedBatch::kCapacity; ++l)
       batch.r1[l] = batch.r2[l] = slips.r1[l] = slips.r2[l] = p_.radius[0];
+  if (plan.mirrors) pass_mirrors_of(plan, t);  // first: they are the first pairs of this thread's monomers
   int slip_lane_of[physics::BondedBatch::kCapacity];
   // Where each lane of a chunk takes its part from, and what the one-contact path found.
   LaneSource source[physics::BondedBatch::kCapacity];
@@ -433,6 +490,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   const bool prefetch = p_.size() >= settings_.tuning.prefetch_second_monomers_from;
   // Second monomers from here on belong to later threads: the batch reads them from the halo.
   const std::uint32_t remote_from = use_halo ? static_cast<std::uint32_t>(i_last) : UINT32_MAX;
+  const PairRun run = list_run(remote_from);
   NextDriftSpeeds next_speeds;  // of this thread's monomers, for the look-ahead
   const bool look_ahead = threads > 1 && settings_.tuning.pass_after_own_drift;  // one thread has no barrier to skip
   std::size_t slot_cursor = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t)] : 0;
@@ -455,7 +513,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         const std::uint32_t j_ahead = pairs[k_ahead].j;
         if (j_ahead >= remote_from) __builtin_prefetch(&halo_[shared_index_[j_ahead] - 1], 0, 3);
       }
-      if (use_batch) step_batch(k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of, remote_from);
+      if (use_batch) step_batch<false>(run, k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
       // First the pairs the batches did not finish, one at a time (their own states only);
       // then every pair of the chunk adds its part in pair order, in a loop without calls,
       // so that the sums stay in registers (a call clobbers every vector register).
@@ -479,12 +537,12 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
             ++sums.apart_skipped;
             continue;
           }
-          if (apart(k, initial, remote_from)) {
+          if (apart<false>(run, k, initial)) {
             source[lane] = LaneSource::kApart;
             continue;
           }
         }
-        source[lane] = evaluate_pair(k, dt_drift, initial, outcome[lane], remote_from) ? LaneSource::kOneActive
+        source[lane] = evaluate_pair(run, k, dt_drift, initial, outcome[lane]) ? LaneSource::kOneActive
                                                                                         : LaneSource::kOneLossesOnly;
       }
       for (int lane = 0; lane < lanes; ++lane) {
@@ -517,7 +575,7 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
             p_.force[i] += f;
             p_.torque[i] += t1;
           }
-          if (!shared_j) {
+          if (!shared_j && j < remote_from) {  // a later thread's j: its slot, or with mirrors its own thread
             p_.force[j] -= f;
             p_.torque[j] += t2;
           }
@@ -614,6 +672,45 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     // what the split balances: the time since its drift began.
     const double balanced_s = plan.after_own_drift ? t_end - drift_began_s_[static_cast<std::size_t>(t)].s : seconds;
     mine.speed[static_cast<std::size_t>(passes_since_balance_)] = balanced_s > 0.0 ? static_cast<double>(pairs_done) / balanced_s : 0.0;
+  }
+}
+
+void Simulation::pass_mirrors_of(const PassPlan& plan, int t) {
+  const std::size_t m_first = mirrors_of_thread_[static_cast<std::size_t>(t)];
+  const std::size_t m_last = mirrors_of_thread_[static_cast<std::size_t>(t) + 1];
+  const PairRun run{mirror_pairs_.data(), &mirror_contacts_, UINT32_MAX, true};
+  const double closed = plan.initial ? std::numeric_limits<double>::infinity() : plan.closed_since_build_m;
+  physics::BondedBatch& batch = batches_[2 * static_cast<std::size_t>(t)];
+  physics::BondedBatch& slips = batches_[2 * static_cast<std::size_t>(t) + 1];
+  int slip_lane_of[physics::BondedBatch::kCapacity];
+  PairOutcome outcome;
+  // The same decisions, lane by lane, as the pass's chunks make for the same pairs (each
+  // depends on the pair alone), so that both threads step each contact alike.
+  for (std::size_t m_chunk = m_first; m_chunk < m_last; m_chunk += physics::BondedBatch::kCapacity) {
+    const std::size_t m_chunk_end = std::min(m_chunk + physics::BondedBatch::kCapacity, m_last);
+    if (plan.use_batch) step_batch<true>(run, m_chunk, m_chunk_end, plan.dt_drift, batch, slips, slip_lane_of);
+    for (int lane = 0; lane < static_cast<int>(m_chunk_end - m_chunk); ++lane) {
+      const std::size_t m = m_chunk + static_cast<std::size_t>(lane);
+      const std::uint32_t j = mirror_pairs_[m].j;
+      const physics::BondedBatch* from = nullptr;  // the batch whose lane holds the result
+      int l = lane;
+      if (plan.use_batch && batch.needs_scalar[lane] == 0.0) {
+        from = &batch;
+      } else if (plan.use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
+        mirror_contacts_.set_state(m, slips.state(slip_lane_of[lane]));
+        from = &slips;
+        l = slip_lane_of[lane];
+      } else if (!mirror_contacts_.bonded(m) && (pair_gap_m_[mirror_k_[m]] > closed || apart<true>(run, m, plan.initial))) {
+        continue;  // apart
+      } else {
+        if (!evaluate_pair(run, m, plan.dt_drift, plan.initial, outcome)) continue;
+        p_.force[j] -= outcome.forces.force_on_1;
+        p_.torque[j] += outcome.forces.torque_on_2;
+        continue;
+      }
+      p_.force[j] -= Vec3{from->fx[l], from->fy[l], from->fz[l]};
+      p_.torque[j] += Vec3{from->t2x[l], from->t2y[l], from->t2z[l]};
+    }
   }
 }
 

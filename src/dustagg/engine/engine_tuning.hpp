@@ -51,6 +51,12 @@ struct EngineTuning {
   // On several threads, each thread gathers the forces of its own shared monomers (phase 2),
   // whose data it writes next in the drift. Off: the shared monomers split evenly by count.
   bool owner_gathers = true;
+  // On several threads (with the halo), a pair whose monomers belong to two threads is stepped
+  // by both, each adding its forces to its own monomer only (from a copy of the contact's
+  // state that each keeps), so that no monomer is shared: no force slots cross between the
+  // cores and no gather follows the pass. Off: the earlier thread alone steps it and the
+  // later one gathers its slots (phase 2).
+  bool mirror_crossing_pairs = true;
   // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
   // from registers rather than from per-monomer arrays. Off: always the arrays. For tests.
   bool uniform_monomer_drift = true;

@@ -382,13 +382,14 @@ void Simulation::step() {
       if (list_sized) max_disp2 = std::max(max_disp2, norm2(box_.minimum_image(p_.x[i] - x_build[i]).dr));
     }
     if (ahead) {
-      // The pass reads the later threads' monomers from their halo entries only.
+      // The pass reads the later threads' monomers from their halo entries only (with mirrors
+      // also the earlier threads').
       const int me = static_cast<int>(t), team = static_cast<int>(nt);
       // A short spin (that thread writes them first thing), then yielding the CPU: where another
       // job shares it, that thread may be waiting for this one's CPU.
       if (plan.use_halo) {
-        for (int u = me + 1; u < team; ++u)
-          for (int spins = 0; halo_ready_[static_cast<std::size_t>(u)].step.load(std::memory_order_acquire) != step_; ++spins) {
+        for (int u = plan.mirrors ? 0 : me + 1; u < team; ++u)
+          for (int spins = 0; u != me && halo_ready_[static_cast<std::size_t>(u)].step.load(std::memory_order_acquire) != step_; ++spins) {
             if (spins < 4096) __builtin_ia32_pause();
             else std::this_thread::yield();
           }

@@ -91,7 +91,8 @@ class Simulation {
                                   bool one_region_per_step = EngineTuning{}.one_region_per_step,
                                   bool halo_copy = EngineTuning{}.halo_copy,
                                   bool owner_gathers = EngineTuning{}.owner_gathers,
-                                  bool pass_after_own_drift = EngineTuning{}.pass_after_own_drift) {
+                                  bool pass_after_own_drift = EngineTuning{}.pass_after_own_drift,
+                                  bool mirror_crossing_pairs = EngineTuning{}.mirror_crossing_pairs) {
     settings_.tuning.batch_contact_pass = batch_contact_pass;
     settings_.tuning.prefetch_second_monomers_from = prefetch_second_monomers_from;
     settings_.tuning.balance_threads = balance_threads;
@@ -99,6 +100,8 @@ class Simulation {
     settings_.tuning.halo_copy = halo_copy;
     settings_.tuning.owner_gathers = owner_gathers;
     settings_.tuning.pass_after_own_drift = pass_after_own_drift;
+    if (settings_.tuning.mirror_crossing_pairs != mirror_crossing_pairs) owners_for_threads_ = 0;  // the ownership changes
+    settings_.tuning.mirror_crossing_pairs = mirror_crossing_pairs;
   }
 
   // Sets dL/dt per axis [m/s]; each face then moves at half of it.
@@ -161,6 +164,9 @@ class Simulation {
   // How many tests of a pair apart its gap at the list's build made unneeded, over every pass
   // (EngineTuning::skip_pairs_apart_by_their_gap).
   std::uint64_t pairs_apart_skipped() const { return pairs_apart_skipped_; }
+  // The crossing pairs that both of their threads step (mirror_crossing_pairs), in the
+  // ownership of the last pass; 0 on one thread.
+  std::size_t mirrored_pairs() const { return mirrors_assigned_ ? mirror_k_.size() : 0; }
   // Wall-clock time by part of the step, over every step() this object took (step_timings.hpp).
   const StepTimings& timings() const { return timings_; }
 
@@ -200,9 +206,13 @@ class Simulation {
     // closing_since_build, widened by a rounding margin): a pair apart whose gap at the build
     // (pair_gap_m_) exceeds it is still apart. Infinity: every pair apart is tested.
     double closed_since_build_m = std::numeric_limits<double>::infinity();
+    bool mirrors = false;  // each thread steps the crossing pairs of its monomers first (mirror_crossing_pairs)
   };
   PassPlan plan_pass(double dt_drift, bool initial, double kick_dt, bool forces_zeroed, bool timed);
   void pass_blocks_of(const PassPlan& plan, int t);
+  // Thread t's mirrors: the crossing pairs whose second monomer is its own, stepped again from
+  // its copy of their states, each adding its force and torque to that monomer only.
+  void pass_mirrors_of(const PassPlan& plan, int t);
   void gather_shared(const PassPlan& plan, int member, int team);
   // The largest |v|^2 of the next drift's velocities v a closing kick leaves, and whether every
   // v and omega is finite. Kept as bit patterns: a square is never negative, and the bits of
@@ -303,7 +313,9 @@ class Simulation {
   // directly into the particles no other thread touches and into its own slot where a
   // particle is shared between threads, and each block sums its pairs' energies, losses and
   // virial in pair order; (2) every shared particle sums the slots of its pairs in pair
-  // order; either way a particle receives the one-thread sum in the one-thread order;
+  // order; either way a particle receives the one-thread sum in the one-thread order (with
+  // mirrors nothing is shared and (2) does not run: the thread of a crossing pair's second
+  // particle steps the pair again, first in its pass, for that particle);
   // (3) one thread sums the block sums in block order. A block holds the pairs whose first particle lies in a fixed range of
   // kParticleBlock particles: never set by the threads, and not by the neighbour list's
   // extra (far) pairs either, which add nothing, so a restart that rebuilds the list
@@ -333,10 +345,23 @@ class Simulation {
     EnergyLedger lost;
     double boundary_power = 0.0;  // F_on_1 . (k o dL/dt) of a pair across the boundary [W]
   };
-  // Monomers from `remote_from` on belong to later threads: their position, velocity and spin
-  // are read from the halo (the same values), as the batch reads them (UINT32_MAX: in place).
-  bool apart(std::size_t k, bool initial, std::uint32_t remote_from) const;
-  bool evaluate_pair(std::size_t k, double dt_drift, bool initial, PairOutcome& out, std::uint32_t remote_from);
+  // A run of pairs and their states: the list's pairs with the contact table (the pass), or a
+  // thread's mirrors with its copy of their states. Entry q is pairs[q], its state table[q].
+  // Second monomers from `remote_from` on belong to later threads, and a mirror's first monomer
+  // to an earlier one: their position, velocity and spin are read from the halo (the same
+  // values; UINT32_MAX and false: in place).
+  struct PairRun {
+    const NeighborPair* pairs;
+    ContactTable* table;
+    std::uint32_t remote_from = UINT32_MAX;
+    bool first_from_halo = false;
+  };
+  PairRun list_run(std::uint32_t remote_from) { return {neighbors_.pairs().data(), &contacts_, remote_from, false}; }
+  // kMirror: the run is a thread's mirrors (first_from_halo), a template argument so that the
+  // pass's own loops carry no test for it.
+  template <bool kMirror>
+  bool apart(const PairRun& run, std::size_t q, bool initial) const;
+  bool evaluate_pair(const PairRun& run, std::size_t q, double dt_drift, bool initial, PairOutcome& out);
   // Where a pair of a chunk takes its part of the sums from: a batch's lane, the rolling-slip
   // batch's, nothing (apart), or evaluate_pair with forces or with losses only.
   enum class LaneSource : std::uint8_t { kBatch, kSlips, kApart, kOneActive, kOneLossesOnly };
@@ -345,8 +370,9 @@ class Simulation {
   // table in place; the batch takes the minimum image (its lanes' shifts sx, sy, sz).
   // Contacts whose one event is a rolling slip go into `slips` (slip_lane_of[lane] is their
   // lane there) and are stepped through it together.
-  void step_batch(std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
-                  physics::BondedBatch& slips, int* slip_lane_of, std::uint32_t remote_from);
+  template <bool kMirror>
+  void step_batch(const PairRun& run, std::size_t k_first, std::size_t k_last, double dt_drift, physics::BondedBatch& batch,
+                  physics::BondedBatch& slips, int* slip_lane_of);
   double boundary_power_of(const Vec3& force_on_1, const std::array<int, 3>& shift) const;
   std::vector<physics::BondedBatch> batches_;  // two per thread: the common path, the rolling slips
   struct PairWork {  // a pair's force slot, for the gather of phase 2 (several threads)
@@ -389,8 +415,8 @@ class Simulation {
   std::vector<std::uint32_t> shared_index_;  // a shared particle's place in shared_particles_, plus one
   std::vector<std::size_t> shared_of_thread_;  // thread t's shared particles begin at shared_particles_[shared_of_thread_[t]]
   // The halo: a copy of each shared particle's position, velocity and spin (in the order of
-  // shared_particles_), written by its own thread after the drift, from which the other
-  // threads' batches read it. Read in place, a shared particle's data share cache lines with
+  // shared_particles_, which with mirrors lists both particles of every crossing pair),
+  // written by its own thread after the drift, from which the other threads' batches read it. Read in place, a shared particle's data share cache lines with
   // its neighbours along the curve, which its own thread writes in the same pass (their
   // closing kicks) and in the next drift: every such line crossed between the cores, at
   // 0.2-0.5 us each on a virtual machine whose vCPUs sit on different dies.
@@ -402,10 +428,24 @@ class Simulation {
   const HaloEntry* halo_of(std::uint32_t j, std::uint32_t remote_from) const {
     return j >= remote_from ? &halo_[shared_index_[j] - 1] : nullptr;
   }
+  // A pair's first monomer's halo entry where the run reads it from the halo (a mirror's), else null.
+  const HaloEntry* first_halo_of(const PairRun& run, std::uint32_t i) const {
+    return run.first_from_halo ? &halo_[shared_index_[i] - 1] : nullptr;
+  }
   // The pairs with a slot, thread by thread in pair order: thread t's are
   // slot_pairs_[slot_pairs_of_thread_[t], slot_pairs_of_thread_[t + 1]).
   std::vector<std::uint32_t> slot_pairs_;
   std::vector<std::size_t> slot_pairs_of_thread_;
+  // The mirrors (mirror_crossing_pairs), thread by thread in pair order: thread t's are
+  // [mirrors_of_thread_[t], mirrors_of_thread_[t + 1]) of mirror_pairs_ (the pairs),
+  // mirror_k_ (their places in the list) and mirror_contacts_ (the thread's copy of their
+  // states, taken from the table where the ownership is assigned, then stepped as the table is).
+  std::vector<NeighborPair> mirror_pairs_;
+  std::vector<std::uint32_t> mirror_k_;
+  ContactTable mirror_contacts_;
+  std::vector<std::size_t> mirrors_of_thread_;
+  bool mirrors_assigned_ = false;  // the ownership has mirrors (then no particle is shared)
+  void assign_mirrors(int threads, const std::vector<int>& owner_of);
 };
 
 }  // namespace dustagg
