@@ -67,8 +67,12 @@ TEST(Protocol, TheConvergedFacesStayUnderTheirShareOfTheBreakingSpeed) {
       const double v_b = stretch_boundary_speed(p.stretch, m, phi);
       const double law_b = kStaticBoundarySpeedFactor * physics::effective_sound_speed(m, phi);
       EXPECT_EQ(v_b, std::min(law_b, cap_b)) << m.name << " phi_init " << phi;
-      if (ice && phi < 0.248) EXPECT_EQ(v_b, law_b) << "ice below phi_init 0.248 keeps 0.1 c_s,eff";
-      if (ice && phi > 0.249) EXPECT_EQ(v_b, cap_b) << "ice above phi_init 0.249 is held to the cap";
+      if (ice && phi < 0.248) {
+        EXPECT_EQ(v_b, law_b) << "ice below phi_init 0.248 keeps 0.1 c_s,eff";
+      }
+      if (ice && phi > 0.249) {
+        EXPECT_EQ(v_b, cap_b) << "ice above phi_init 0.249 is held to the cap";
+      }
     }
   }
   const physics::MaterialInputs si = physics::silicate_preset();
