@@ -3,7 +3,9 @@
 // power, with results that do not depend on the thread count (ARCHITECTURE.md, "The
 // contact table" and "Threads").
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <omp.h>
 
@@ -42,6 +44,34 @@ template <bool kUniform>
     v[i] += force[i] * (kUniform ? same_kick : kick_dt * inv_mass[i]);
     omega[i] += torque[i] * (kUniform ? same_spin_kick : kick_dt * inv_inertia[i]);
   }
+}
+
+// The same kick where the look-ahead (step()) needs the speeds of the next drift: after the
+// kick, the largest |v + F dt/2m|^2 and |omega + T dt/2I|^2 of the monomers, kept as the
+// largest of their bits (NextDriftSpeeds: for non-negative doubles the order of the bits is
+// the order of the values, and a NaN or an infinity lies above every finite value). Written
+// in the pass's loop the same work took four times the plain kick's time per monomer.
+template <bool kUniform>
+[[gnu::noinline]] void closing_half_kick_ahead(std::size_t i_first, std::size_t i_last, double kick_dt, Particles& p,
+                                               const double* __restrict inv_mass, const double* __restrict inv_inertia,
+                                               std::uint64_t& v2_bits, std::uint64_t& omega2_bits) {
+  Vec3* __restrict v = p.v.data();
+  Vec3* __restrict omega = p.omega.data();
+  const Vec3* __restrict force = p.force.data();
+  const Vec3* __restrict torque = p.torque.data();
+  const double same_kick = kick_dt * inv_mass[0], same_spin_kick = kick_dt * inv_inertia[0];
+  std::uint64_t v2_max = v2_bits, omega2_max = omega2_bits;
+#pragma GCC ivdep
+  for (std::size_t i = i_first; i < i_last; ++i) {
+    const Vec3 kick = force[i] * (kUniform ? same_kick : kick_dt * inv_mass[i]);
+    const Vec3 spin_kick = torque[i] * (kUniform ? same_spin_kick : kick_dt * inv_inertia[i]);
+    v[i] += kick;  // in place, component by component: GCC vectorises this, not a store of a Vec3 copy
+    omega[i] += spin_kick;
+    v2_max = std::max(v2_max, std::bit_cast<std::uint64_t>(norm2(v[i] + kick)));
+    omega2_max = std::max(omega2_max, std::bit_cast<std::uint64_t>(norm2(omega[i] + spin_kick)));
+  }
+  v2_bits = v2_max;
+  omega2_bits = omega2_max;
 }
 
 }  // namespace
@@ -650,9 +680,14 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
         p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
         p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
       }
-    if (kick_dt != 0.0 && look_ahead)
+    if (kick_dt != 0.0 && look_ahead && !any_shared) {
+      const std::size_t i_first = b * kParticleBlock, i_end = std::min(i_first + kParticleBlock, p_.size());
+      (uniform_ ? closing_half_kick_ahead<true> : closing_half_kick_ahead<false>)(
+          i_first, i_end, kick_dt, p_, inv_mass_.data(), inv_inertia_.data(), next_speeds.v2_bits, next_speeds.omega2_bits);
+    }
+    if (kick_dt != 0.0 && look_ahead && any_shared)
       for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
-        if (any_shared && shared_[i]) continue;
+        if (shared_[i]) continue;
         const Vec3 kick = p_.force[i] * (kick_dt * inv_mass_[i]);
         const Vec3 spin_kick = p_.torque[i] * (kick_dt * inv_inertia_[i]);
         p_.v[i] += kick;
