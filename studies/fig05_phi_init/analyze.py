@@ -13,7 +13,9 @@ stop_windows_below windows gives a lower bound, not a strength, and is left out 
 And DIR/fig05_v_b.csv: the same aggregates at phi_init 0.3 and 0.5 stretched at v_b = 0.1
 c_s,eff(phi_init) (runs_v_b_0.1cs/, the default before v_b was held to 0.1 v_break, 0.12 and
 0.20 v_break there) beside the default's runs, seed by seed. And DIR/fig05_n4096_low.csv: the
-two loosest points at N = 4096 (low_phi_n4096/), run by run, as fig05_runs.csv."""
+two loosest points at N = 4096 (low_phi_n4096/), run by run, as fig05_runs.csv; and
+DIR/fig05_n16384_low.csv: phi_init 0.02 at N = 16384 stretched on past 0.4 phi_init
+(low_phi_n16384/), with in fig05_fit.json the fit over the maxima with that point added."""
 import glob
 import json
 import os
@@ -109,7 +111,7 @@ def v_b_rows(runs):
     return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
 
 
-def plot(png, runs, points, f, low):
+def plot(png, runs, points, f, low, low16):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -129,6 +131,9 @@ def plot(png, runs, points, f, low):
     if low:
         ax.plot([r["phi_init"] for r in low], [max(r["P_max_Pa"], 1e-3) for r in low], "s", mfc="none", color="C2",
                 ms=6, ls="none", label="N = 4096 (phi_init 0.01, 0.02)")
+    if low16:
+        ax.plot([r["phi_init"] for r in low16], [r["P_max_Pa"] for r in low16], "D", color="C3", ms=6, ls="none",
+                label="N = 16384 at 0.02, stretched on past 0.4 phi_init")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("phi_init")
@@ -153,6 +158,23 @@ def main():
             law = laws.tensile_strength(laws.ICE, r["phi_init"])
             print(f"N = 4096, phi_init {r['phi_init']}, seed {r['seed']}: P_max {r['P_max_Pa']} Pa, "
                   f"{r['P_max_Pa'] / law:.3f} of the law, maximum at {r['phi_at_max_over_phi_init']} phi_init")
+    low16_dir = os.path.join(HERE, "low_phi_n16384")
+    low16 = run_rows(low16_dir) if os.path.isdir(os.path.join(low16_dir, "runs")) else []
+    if low16:
+        dustagg.write_csv(os.path.join(args.out, "fig05_n16384_low.csv"), low16)
+        for r in low16:
+            law = laws.tensile_strength(laws.ICE, r["phi_init"])
+            print(f"N = 16384, phi_init {r['phi_init']}, seed {r['seed']}: P_max {r['P_max_Pa']} Pa, "
+                  f"{r['P_max_Pa'] / law:.3f} of the law, maximum at {r['phi_at_max_over_phi_init']} phi_init")
+        done = [r for r in low16 if not r["maximum_at_stop"]]
+        true_points = [p for p in points if p["lower_bounds"] == 0]
+        if done:
+            low_phi = done[0]["phi_init"]
+            low_mean = statistics.mean(r["P_max_Pa"] for r in done if r["phi_init"] == low_phi)
+            f["true_maxima_with_low_n16384"] = {
+                **fit([low_phi] + [p["phi_init"] for p in true_points],
+                      [low_mean] + [p["P_max_mean_Pa"] for p in true_points]),
+                "low_seeds": sorted(r["seed"] for r in done if r["phi_init"] == low_phi)}
     checks = v_b_rows(runs)
     if checks:
         dustagg.write_csv(os.path.join(args.out, "fig05_v_b.csv"), checks)
@@ -169,7 +191,7 @@ def main():
     print(f"fit over the maxima (phi_init {t['phi_init']}): beta {t['beta']} +- {t['beta_sigma']}, "
           f"C {t['C']} +- {t['C_sigma']}")
     if args.png:
-        plot(args.png, runs, points, f, low)
+        plot(args.png, runs, points, f, low, low16)
 
 
 if __name__ == "__main__":
