@@ -9,8 +9,10 @@ each.
     /usr/bin/python3 studies/compression_static/analyze.py [--out DIR] [--png FILE]
 
 Writes DIR/pressure.csv: per case and phi, the median of the window pressures within 5% of
-phi in units of E_roll/r0^3 (and over Kataoka's full form with phi_max = 0.33); DIR defaults
-to this folder."""
+phi in units of E_roll/r0^3, and over Kataoka's law in its full form (phi_max = 0.33) and in
+its low-phi form E_roll/r0^3 phi^3 (the line the paper draws), each with E_roll as the paper
+writes it (12 pi^2 gamma R xi_crit) and as it is often quoted (6 pi^2 gamma R xi_crit, R the
+reduced radius: half, so each ratio doubles); DIR defaults to this folder."""
 import glob
 import os
 import statistics
@@ -63,13 +65,19 @@ def main():
             near = [p for phis, ps in series for f, p in zip(phis, ps) if abs(f / phi - 1) < 0.05]
             if not near:
                 continue
-            kataoka = (1 / phi - 1 / 0.33) ** -3
-            rows.append({"case": label, "compressions": len(paths), "phi": phi, "windows": len(near),
-                         "P_r0^3_over_E_roll": f"{statistics.median(near):.4g}",
-                         "over_Kataoka_full": f"{statistics.median(near) / kataoka:.3f}"})
+            pressure_Pa = statistics.median(near) * material.rolling_energy_J() / material.radius_m**3
+            row = {"case": label, "compressions": len(paths), "phi": phi, "windows": len(near),
+                   "P_r0^3_over_E_roll": f"{statistics.median(near):.4g}"}
+            for form in ("full", "low_phi"):
+                for convention, suffix in (("paper", ""), ("reduced", "_reduced_E_roll")):
+                    kataoka_Pa = laws.compressive_strength(material, phi, form=form, convention=convention)
+                    row[f"over_Kataoka_{form}{suffix}"] = f"{pressure_Pa / kataoka_Pa:.3f}"
+            rows.append(row)
     dustagg.write_csv(os.path.join(args.out, "pressure.csv"), rows)
     for r in rows:
-        print(f"{r['case']:22s} phi {r['phi']:<6} P r0^3/E_roll {r['P_r0^3_over_E_roll']:>10s}  / Kataoka {r['over_Kataoka_full']}")
+        print(f"{r['case']:22s} phi {r['phi']:<6} P r0^3/E_roll {r['P_r0^3_over_E_roll']:>10s}  / Kataoka full "
+              f"{r['over_Kataoka_full']} ({r['over_Kataoka_full_reduced_E_roll']} reduced), low-phi "
+              f"{r['over_Kataoka_low_phi']} ({r['over_Kataoka_low_phi_reduced_E_roll']})")
     if args.png:
         import matplotlib
         matplotlib.use("Agg")
@@ -82,6 +90,9 @@ def main():
                 ax.plot(phis, np.maximum(ps, 1e-12), lw=0.6, color=f"C{k}", alpha=0.8, label=label if n == 0 else None)
         phi = np.linspace(0.003, 0.3, 200)
         ax.plot(phi, (1 / phi - 1 / 0.33) ** -3, color="k", ls="--", label="Kataoka et al. 2013, phi_max = 0.33")
+        ax.plot(phi, phi**3, color="k", ls=":", label="its low-phi form phi^3 (the paper's line)")
+        ax.plot(phi, 0.5 * (1 / phi - 1 / 0.33) ** -3, color="0.5", ls="--", lw=0.8,
+                label="full form, E_roll = 6 pi^2 gamma R xi_crit (R reduced)")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_ylim(1e-8, 1e-1)
