@@ -18,7 +18,7 @@
 // earlier thread alone, their forces on the later thread's monomers gathered from slots,
 // against both threads stepping them, each for its own monomer), "batch"
 // (batch_contact_pass off against on), "prefetch" (the second monomers' prefetch never
-// against always; the other variants use the default). None of
+// against always; the other variants use the default), "timeline" (below). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
 // both speeds, the speed ratio B/A (the geometric mean of the two copies' medians of the
 // per-pair ratios) with the quartiles, and the ratio of the total times. The aggregate
@@ -36,6 +36,12 @@
 // the share of the machine's two cores that two threads turn into speed. Every run on two
 // threads also prints how long a cache line takes between the two threads and back, before
 // and after: what decides how much the lines the threads share cost.
+//
+// "timeline" steps the aggregate TURNS x STEPS_PER_TURN steps on two threads with the clock
+// read at each part of each thread's step (Simulation::time_thread_phases), then as many on one
+// thread, and prints the mean step's timeline: when each thread entered the step's region,
+// had written its halo entries, had drifted, had the other's halo entries, had done its pass;
+// when the region ended and the step returned; beside the one-thread step.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -189,11 +195,40 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
   return check_same_trajectory(sims);
 }
 
+int report_timeline(Simulation& sim, int n, int turns, int steps, const Variant& one, const Variant& two) {
+  const double round_trip_before = line_round_trip_ns();
+  sim.time_thread_phases(true);
+  for (int t = 0; t < turns; ++t) seconds_for(sim, steps, two);
+  const StepTimeline timeline = sim.timeline();
+  sim.time_thread_phases(false);
+  double one_s = 0.0;
+  for (int t = 0; t < turns; ++t) one_s += seconds_for(sim, steps, one);
+  const double one_step_us = 1e6 * one_s / (static_cast<double>(turns) * steps);
+  if (timeline.steps == 0) {
+    std::printf("timeline: no step took the pass after each thread's own drift\n");
+    return 1;
+  }
+  const double per = 1e6 / static_cast<double>(timeline.steps);
+  std::printf("N = %d, timeline of a mean two-thread step (%llu of %d steps), in us after the step began\n", n,
+              static_cast<unsigned long long>(timeline.steps), turns * steps);
+  std::printf("%-8s %10s %14s %10s %14s %10s\n", "thread", "entered", "halo written", "drifted", "halo of others", "passed");
+  for (std::size_t t = 0; t < timeline.threads.size(); ++t) {
+    const ThreadPhases& p = timeline.threads[t];
+    std::printf("%-8zu %10.2f %14.2f %10.2f %14.2f %10.2f\n", t, p.entered_s * per, p.halo_written_s * per, p.drifted_s * per,
+                p.halo_read_s * per, p.passed_s * per);
+  }
+  std::printf("region ended %.2f, step done %.2f; one thread's step %.2f (half of it %.2f)\n", timeline.joined_s * per,
+              timeline.done_s * per, one_step_us, 0.5 * one_step_us);
+  std::printf("a cache line between the two threads and back: %.0f ns before, %.0f ns after\n", round_trip_before,
+              line_round_trip_ns());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|balance|region|halo|ahead|mirror|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|timeline|balance|region|halo|ahead|mirror|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -206,8 +241,8 @@ int main(int argc, char** argv) {
   }
   Variant a, b;
   b.id = 1;
-  const bool scaling = variant == "scaling";
-  if (variant == "threads" || scaling) {
+  const bool scaling = variant == "scaling", timeline = variant == "timeline";
+  if (variant == "threads" || scaling || timeline) {
     b.threads = 2;
   } else if (variant == "batch") {
     a.batch = false;
@@ -232,7 +267,7 @@ int main(int argc, char** argv) {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, balance, region, halo, ahead, mirror, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, timeline, balance, region, halo, ahead, mirror, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::aggregate_settings();
@@ -245,6 +280,7 @@ int main(int argc, char** argv) {
   for (int c = 0; c < 2; ++c) seconds_for(sims[c], 200, a);  // past the first snap-in transient
 
   if (scaling) return report_scaling(sims, n, turns, steps, a, b);
+  if (timeline) return report_timeline(sims[0], n, turns, steps, a, b);
 
   const bool two_threads = a.threads == 2 || b.threads == 2;
   const double round_trip_before = two_threads ? line_round_trip_ns() : 0.0;

@@ -74,3 +74,41 @@ TEST(StepTimings, EveryPartOfEveryStepIsCountedOnce) {
   }
   omp_set_num_threads(before);
 }
+
+// The timeline of the parts of each thread's step (Simulation::time_thread_phases): counted in
+// the steps whose passes follow each thread's own drift, in the order a step runs them, and
+// without a bit of difference to the steps it times.
+TEST(StepTimings, TheTimelineOfEachThreadIsInOrderAndChangesNoBit) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(2);
+  Simulation timed = fixtures::stretched_cluster(1100, 23);
+  Simulation plain = fixtures::stretched_cluster(1100, 23);
+  timed.time_thread_phases(true);
+  const double wall = timed_run(timed, 300);
+  plain.run(300);
+  const StepTimeline& line = timed.timeline();
+  EXPECT_GT(line.steps, 200u);  // most steps take the look-ahead's path
+  EXPECT_LE(line.steps, 300u);
+  EXPECT_EQ(line.steps, timed.timings().steps_after_own_drift);
+  ASSERT_EQ(line.threads.size(), 2u);
+  for (const ThreadPhases& p : line.threads) {
+    EXPECT_GT(p.entered_s, 0.0);
+    EXPECT_LE(p.entered_s, p.halo_written_s);
+    EXPECT_LE(p.halo_written_s, p.drifted_s);
+    EXPECT_LE(p.drifted_s, p.halo_read_s);
+    EXPECT_LE(p.halo_read_s, p.passed_s);
+    EXPECT_LE(p.passed_s, line.joined_s);
+  }
+  EXPECT_LE(line.joined_s, line.done_s);
+  EXPECT_LE(line.done_s, wall);
+  for (std::size_t i = 0; i < plain.particles().size(); ++i) {
+    ASSERT_EQ(timed.particles().x[i].x, plain.particles().x[i].x) << i;
+    ASSERT_EQ(timed.particles().v[i].y, plain.particles().v[i].y) << i;
+  }
+  EXPECT_EQ(timed.total_energy(), plain.total_energy());
+  // Off again: cleared, and the steps after it are not counted.
+  timed.time_thread_phases(false);
+  timed.run(20);
+  EXPECT_EQ(timed.timeline().steps, 0u);
+  omp_set_num_threads(before);
+}

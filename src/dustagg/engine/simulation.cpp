@@ -345,9 +345,16 @@ void Simulation::step() {
   if (kinetic_wanted) kinetic_blocks_.resize(block_begin_.size() - 1);
   double t_pass = 0.0, t_gather = 0.0;
   const double power_before = boundary_power_;
+  // The timeline's readings (time_thread_phases), in the steps whose passes follow the drifts.
+  const bool timeline = time_phases_ && without_barrier;
+  if (timeline && timeline_.threads.size() < static_cast<std::size_t>(threads)) timeline_.threads.resize(static_cast<std::size_t>(threads));
+  bool whole_team = false;  // the region got the threads it asked for (else the timeline skips the step)
 #pragma omp parallel num_threads(threads) reduction(| : bad, crossed) reduction(max : max_disp2)
   {
     const std::int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
+    if (t == 0) whole_team = nt == threads;
+    ThreadPhases* phases = timeline && nt == threads ? &timeline_.threads[static_cast<std::size_t>(t)] : nullptr;
+    if (phases) phases->entered_s += omp_get_wtime() - t_start;
     const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
     const std::int64_t i_first = std::min<std::int64_t>(static_cast<std::int64_t>(b_first * kParticleBlock), n);
     const std::int64_t i_last = std::min<std::int64_t>(static_cast<std::int64_t>(b_last * kParticleBlock), n);
@@ -362,6 +369,7 @@ void Simulation::step() {
       fill_halo_ahead_of(static_cast<int>(t), half, dt_);
       halo_ready_[static_cast<std::size_t>(t)].step.store(step_, std::memory_order_release);
     }
+    if (phases) phases->halo_written_s += omp_get_wtime() - t_start;
     const UniformMonomer same = uniform_ ? UniformMonomer{inv_mass_[0], inv_inertia_[0], p_.radius[0]} : UniformMonomer{};
     auto drift = uniform_ ? kick_and_drift<true> : kick_and_drift<false>;
     bad |= drift(i_first, i_last, half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(), inv_inertia_.data(), same,
@@ -381,6 +389,7 @@ void Simulation::step() {
       }
       if (list_sized) max_disp2 = std::max(max_disp2, norm2(box_.minimum_image(p_.x[i] - x_build[i]).dr));
     }
+    if (phases) phases->drifted_s += omp_get_wtime() - t_start;
     if (ahead) {
       // The pass reads the later threads' monomers from their halo entries only (with mirrors
       // also the earlier threads').
@@ -394,10 +403,12 @@ void Simulation::step() {
             else std::this_thread::yield();
           }
       }
+      if (phases) phases->halo_read_s += omp_get_wtime() - t_start;
       if (me == 0) t_pass = omp_get_wtime();
       pass_in_team(plan, me, team, t_gather, true);
       if (kinetic_wanted)
         for (std::size_t kb = b_first; kb < b_last; ++kb) kinetic_blocks_[kb] = kinetic_of_block(kb);
+      if (phases) phases->passed_s += omp_get_wtime() - t_start;
       if (me == 0) {
         passed = true;
         kinetic_done = kinetic_wanted;
@@ -432,6 +443,8 @@ void Simulation::step() {
       }
     }
   }
+  const bool timed_step = timeline && passed && whole_team;
+  if (timed_step) timeline_.joined_s += omp_get_wtime() - t_start;
   if (bad) report_fault();
   // The bound held (it cannot fail: the triangle inequality); were it to, the pass would
   // have used a list the one-thread run rebuilds first.
@@ -467,6 +480,10 @@ void Simulation::step() {
   boundary_work_ += 0.5 * (power_before + boundary_power_) * dt_ + remap_work;
   ++step_;
   time_ += dt_;
+  if (timed_step) {
+    ++timeline_.steps;
+    timeline_.done_s += omp_get_wtime() - t_start;
+  }
 }
 
 double Simulation::translational_kinetic_energy() const {

@@ -169,6 +169,13 @@ class Simulation {
   std::size_t mirrored_pairs() const { return mirrors_assigned_ ? mirror_k_.size() : 0; }
   // Wall-clock time by part of the step, over every step() this object took (step_timings.hpp).
   const StepTimings& timings() const { return timings_; }
+  // Clock readings at each part of each thread's step (StepTimeline), from now on (cleared)
+  // or no more. For benchmarks: they cost about 0.5 us a step.
+  void time_thread_phases(bool on) {
+    time_phases_ = on;
+    timeline_ = StepTimeline{};
+  }
+  const StepTimeline& timeline() const { return timeline_; }
 
  private:
   [[noreturn]] void report_fault() const;
@@ -266,6 +273,8 @@ class Simulation {
   Sym3 virial_{};
   double boundary_work_ = 0.0, boundary_power_ = 0.0;
   StepTimings timings_;
+  bool time_phases_ = false;
+  StepTimeline timeline_;
   struct alignas(64) ThreadClock {  // one thread's number, a cache line each: no thread writes another's line
     double s = 0.0;
   };

@@ -58,4 +58,23 @@ struct StepTimings {
   }
 };
 
+// For benchmarks (Simulation::time_thread_phases): when each thread of a step reached each
+// part of it, in seconds after the step began, summed over the steps whose threads went from
+// their own drift to the pass (the look-ahead's steps; the others are not counted). Divided
+// by `steps`, the timeline of a mean step: what a thread waits for, and how long the team's
+// start and end take. Five clock readings per thread and two per step.
+struct alignas(64) ThreadPhases {  // one thread's, a cache line of its own
+  double entered_s = 0.0;       // inside the step's parallel region
+  double halo_written_s = 0.0;  // its halo entries written and flagged
+  double drifted_s = 0.0;       // its monomers kicked, drifted and remapped
+  double halo_read_s = 0.0;     // the other threads' halo entries ready (their flags seen)
+  double passed_s = 0.0;        // its share of the contact pass done
+};
+struct StepTimeline {
+  std::uint64_t steps = 0;
+  std::vector<ThreadPhases> threads;
+  double joined_s = 0.0;  // the parallel region ended
+  double done_s = 0.0;    // the step returned
+};
+
 }  // namespace dustagg
