@@ -111,6 +111,32 @@ def v_b_rows(runs):
     return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
 
 
+def low_phi_runs(folder, n, csv_path):
+    """The runs kept in HERE/folder (none if it holds none), written to csv_path and printed."""
+    path = os.path.join(HERE, folder)
+    rows = run_rows(path) if os.path.isdir(os.path.join(path, "runs")) else []
+    if rows:
+        dustagg.write_csv(csv_path, rows)
+    for r in rows:
+        law = laws.tensile_strength(laws.ICE, r["phi_init"])
+        print(f"N = {n}, phi_init {r['phi_init']}, seed {r['seed']}: P_max {r['P_max_Pa']} Pa, "
+              f"{r['P_max_Pa'] / law:.3f} of the law, maximum at {r['phi_at_max_over_phi_init']} phi_init")
+    return rows
+
+
+def fit_with_low_point(points, low):
+    """The fit over the maxima with the mean of the low-phi runs that reached their maximum added
+    (None if none did)."""
+    done = [r for r in low if not r["maximum_at_stop"]]
+    if not done:
+        return None
+    true_points = [p for p in points if p["lower_bounds"] == 0]
+    low_phi = done[0]["phi_init"]
+    low_mean = statistics.mean(r["P_max_Pa"] for r in done if r["phi_init"] == low_phi)
+    return {**fit([low_phi] + [p["phi_init"] for p in true_points], [low_mean] + [p["P_max_mean_Pa"] for p in true_points]),
+            "low_seeds": sorted(r["seed"] for r in done if r["phi_init"] == low_phi)}
+
+
 def plot(png, runs, points, f, low, low16):
     import matplotlib
     matplotlib.use("Agg")
@@ -151,30 +177,11 @@ def main():
     f = fits(runs, points)
     dustagg.write_csv(os.path.join(args.out, "fig05_runs.csv"), runs)
     dustagg.write_csv(os.path.join(args.out, "fig05.csv"), points)
-    low = run_rows(os.path.join(HERE, "low_phi_n4096"))
-    if low:
-        dustagg.write_csv(os.path.join(args.out, "fig05_n4096_low.csv"), low)
-        for r in low:
-            law = laws.tensile_strength(laws.ICE, r["phi_init"])
-            print(f"N = 4096, phi_init {r['phi_init']}, seed {r['seed']}: P_max {r['P_max_Pa']} Pa, "
-                  f"{r['P_max_Pa'] / law:.3f} of the law, maximum at {r['phi_at_max_over_phi_init']} phi_init")
-    low16_dir = os.path.join(HERE, "low_phi_n16384")
-    low16 = run_rows(low16_dir) if os.path.isdir(os.path.join(low16_dir, "runs")) else []
-    if low16:
-        dustagg.write_csv(os.path.join(args.out, "fig05_n16384_low.csv"), low16)
-        for r in low16:
-            law = laws.tensile_strength(laws.ICE, r["phi_init"])
-            print(f"N = 16384, phi_init {r['phi_init']}, seed {r['seed']}: P_max {r['P_max_Pa']} Pa, "
-                  f"{r['P_max_Pa'] / law:.3f} of the law, maximum at {r['phi_at_max_over_phi_init']} phi_init")
-        done = [r for r in low16 if not r["maximum_at_stop"]]
-        true_points = [p for p in points if p["lower_bounds"] == 0]
-        if done:
-            low_phi = done[0]["phi_init"]
-            low_mean = statistics.mean(r["P_max_Pa"] for r in done if r["phi_init"] == low_phi)
-            f["true_maxima_with_low_n16384"] = {
-                **fit([low_phi] + [p["phi_init"] for p in true_points],
-                      [low_mean] + [p["P_max_mean_Pa"] for p in true_points]),
-                "low_seeds": sorted(r["seed"] for r in done if r["phi_init"] == low_phi)}
+    low = low_phi_runs("low_phi_n4096", 4096, os.path.join(args.out, "fig05_n4096_low.csv"))
+    low16 = low_phi_runs("low_phi_n16384", 16384, os.path.join(args.out, "fig05_n16384_low.csv"))
+    with_low = fit_with_low_point(points, low16)
+    if with_low:
+        f["true_maxima_with_low_n16384"] = with_low
     checks = v_b_rows(runs)
     if checks:
         dustagg.write_csv(os.path.join(args.out, "fig05_v_b.csv"), checks)

@@ -346,14 +346,14 @@ void Simulation::step() {
   double t_pass = 0.0, t_gather = 0.0;
   const double power_before = boundary_power_;
   // The timeline's readings (time_thread_phases), in the steps whose passes follow the drifts.
-  const bool timeline = time_phases_ && without_barrier;
-  if (timeline && timeline_.threads.size() < static_cast<std::size_t>(threads)) timeline_.threads.resize(static_cast<std::size_t>(threads));
+  const bool time_phases = time_phases_ && without_barrier;
+  if (time_phases && timeline_.threads.size() < static_cast<std::size_t>(threads)) timeline_.threads.resize(static_cast<std::size_t>(threads));
   bool whole_team = false;  // the region got the threads it asked for (else the timeline skips the step)
 #pragma omp parallel num_threads(threads) reduction(| : bad, crossed) reduction(max : max_disp2)
   {
     const std::int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
     if (t == 0) whole_team = nt == threads;
-    ThreadPhases* phases = timeline && nt == threads ? &timeline_.threads[static_cast<std::size_t>(t)] : nullptr;
+    ThreadPhases* phases = time_phases && nt == threads ? &timeline_.threads[static_cast<std::size_t>(t)] : nullptr;
     if (phases) phases->entered_s += omp_get_wtime() - t_start;
     const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
     const std::int64_t i_first = std::min<std::int64_t>(static_cast<std::int64_t>(b_first * kParticleBlock), n);
@@ -443,7 +443,7 @@ void Simulation::step() {
       }
     }
   }
-  const bool timed_step = timeline && passed && whole_team;
+  const bool timed_step = time_phases && passed && whole_team;
   if (timed_step) timeline_.joined_s += omp_get_wtime() - t_start;
   if (bad) report_fault();
   // The bound held (it cannot fail: the triangle inequality); were it to, the pass would
