@@ -75,6 +75,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
 
 # The demo's configuration, built into the binary (run/demo_config.hpp).
 file(READ ${CMAKE_SOURCE_DIR}/examples/tensile.toml DUSTAGG_DEMO_TOML)
@@ -82,6 +83,7 @@ configure_file(src/dustagg/run/demo_config.hpp.in ${CMAKE_BINARY_DIR}/generated/
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/tensile.toml)
 
 add_library(dustagg_core
+  src/dustagg/core/thread_team.cpp
   src/dustagg/physics/material.cpp
   src/dustagg/physics/jkr.cpp
   src/dustagg/physics/contact_law.cpp
@@ -125,7 +127,7 @@ add_library(dustagg_core
 target_include_directories(dustagg_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
                                                 $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
                                                 $<INSTALL_INTERFACE:include>)
-target_link_libraries(dustagg_core PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_link_libraries(dustagg_core PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads)
 target_compile_definitions(dustagg_core PUBLIC DUSTAGG_VERSION="${PROJECT_VERSION}")
 
 add_executable(dustagg

@@ -116,17 +116,10 @@ double seconds_for(Simulation& sim, int steps, const Variant& v) {
 double seconds_for_both_alone(Simulation (&sims)[2], int steps, const Variant& one_thread) {
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
-  int team = 0;
-#pragma omp parallel num_threads(2) reduction(+ : sink)
-  {
-    const int c = omp_get_thread_num();
-    if (c == 0) team = omp_get_num_threads();
-    if (omp_get_num_threads() == 2) sink += seconds_for(sims[c], steps, one_thread);  // sets this thread's own count to 1
-  }
-  if (team != 2) {
-    std::fprintf(stderr, "dustagg_ab scaling: needs a team of two threads (OpenMP gave %d)\n", team);
-    std::exit(2);
-  }
+  double part[2] = {0.0, 0.0};
+  // The engine's own team, so that no other team's workers wait beside it.
+  ThreadTeam::shared().run(2, [&](int c, int) { part[c] = seconds_for(sims[c], steps, one_thread); });  // sets this thread's own count to 1
+  sink = part[0] + part[1];
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sink > 0.0 ? seconds : -seconds;
 }
@@ -211,6 +204,7 @@ int report_timeline(Simulation& sim, int n, int turns, int steps, const Variant&
   const double per = 1e6 / static_cast<double>(timeline.steps);
   std::printf("N = %d, timeline of a mean two-thread step (%llu of %d steps), in us after the step began\n", n,
               static_cast<unsigned long long>(timeline.steps), turns * steps);
+  std::printf("serial set-up done, region asked for %.2f\n", timeline.requested_s * per);
   std::printf("%-8s %10s %14s %10s %14s %10s\n", "thread", "entered", "halo written", "drifted", "halo of others", "passed");
   for (std::size_t t = 0; t < timeline.threads.size(); ++t) {
     const ThreadPhases& p = timeline.threads[t];

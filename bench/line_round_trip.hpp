@@ -7,6 +7,8 @@
 
 #include <atomic>
 #include <omp.h>
+
+#include "dustagg/core/thread_team.hpp"
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
@@ -25,10 +27,9 @@ inline double line_round_trip_us(int repeats) {
   alignas(64) static std::atomic<int> token{0};
   token.store(0);
   double t0 = 0.0, t1 = 0.0;
-#pragma omp parallel num_threads(2)
-  {
-    const int me = omp_get_thread_num();
-#pragma omp barrier
+  ThreadTeam& team = ThreadTeam::shared();  // the engine's own team (core/thread_team.hpp)
+  team.run(2, [&](int me, int) {
+    team.barrier();
     if (me == 0) t0 = omp_get_wtime();
     for (int r = 0; r < repeats; ++r) {
       // Thread 0 writes the odd values, thread 1 the even ones: each waits for the other's.
@@ -40,7 +41,7 @@ inline double line_round_trip_us(int repeats) {
       while (token.load(std::memory_order_acquire) != 2 * repeats) relax();
       t1 = omp_get_wtime();
     }
-  }
+  });
   return (t1 - t0) / repeats * 1e6;
 }
 

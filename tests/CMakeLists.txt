@@ -17,6 +17,7 @@ add_executable(dustagg_tests
   unit/test_generate.cpp
   unit/test_state.cpp
   unit/test_step_timings.cpp
+  unit/test_thread_team.cpp
   unit/test_compress.cpp
   unit/test_stretch.cpp
   unit/test_sweep.cpp

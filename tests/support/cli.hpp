@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -64,6 +65,11 @@ inline CliResult run_cli(const std::string& args, const fs::path& scratch = fs::
   fixtures::scratch.add(err);
   const int status = std::system((std::string(DUSTAGG_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string()).c_str());
   return {WEXITSTATUS(status), slurp(out), slurp(err)};
+}
+
+// A std::system status: killed by SIGKILL (directly, or as the shell reports it: 128 + 9).
+inline bool killed(int status) {
+  return (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGKILL);
 }
 
 }  // namespace dustagg::fixtures

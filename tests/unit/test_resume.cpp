@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 using dustagg::fixtures::fresh_dir;
 using dustagg::fixtures::run_cli;
 using dustagg::fixtures::slurp;
+using dustagg::fixtures::killed;
 
 namespace {
 
@@ -70,10 +71,6 @@ int run_killed_at(const fs::path& d, std::uint64_t step, bool resume) {
   return std::system(cmd.c_str());
 }
 
-// Killed by SIGKILL (directly, or as the shell reports it: 128 + 9).
-bool killed(int status) {
-  return (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGKILL);
-}
 
 void expect_same_outputs(const fs::path& a, const fs::path& b) {
   for (const std::string& f : kOutputs) {

@@ -24,6 +24,7 @@ namespace fs = std::filesystem;
 using dustagg::fixtures::fresh_dir;
 using dustagg::fixtures::run_cli;
 using dustagg::fixtures::slurp;
+using dustagg::fixtures::killed;
 
 namespace {
 
@@ -46,9 +47,6 @@ int run_in(const fs::path& dir, const std::string& args, std::uint64_t kill_at =
                           (kill_at ? "DUSTAGG_KILL_AT_STEP=" + std::to_string(kill_at) + " " : std::string()) + DUSTAGG_BINARY +
                           " " + args + " >>" + log.string() + " 2>&1";
   return std::system(cmd.c_str());
-}
-bool killed(int status) {
-  return (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGKILL);
 }
 int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
 

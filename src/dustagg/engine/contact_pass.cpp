@@ -888,11 +888,11 @@ void Simulation::fill_halo_ahead_of(int t, double half_dt, double dt) {
 void Simulation::pass_in_team(const PassPlan& plan, int member, int team, double& t_gather, bool halo_filled) {
   if (plan.use_halo && !halo_filled) {
     for (int t = member; t < plan.threads; t += team) fill_halo_of(t);
-#pragma omp barrier
+    ThreadTeam::shared().barrier();
   }
   for (int t = member; t < plan.threads; t += team) pass_blocks_of(plan, t);
   if (!plan.any_shared) return;
-#pragma omp barrier
+  ThreadTeam::shared().barrier();
   if (member == 0 && plan.timed) t_gather = omp_get_wtime();
   gather_shared(plan, member, team);
 }
@@ -903,8 +903,7 @@ void Simulation::compute_forces(double dt_drift, bool initial, double kick_dt, b
   PassPlan plan = plan_pass(dt_drift, initial, kick_dt, forces_zeroed, timed_from >= 0.0);
   if (!initial) plan.closed_since_build_m = closed_since_build_m;
   double t_gather = 0.0;
-#pragma omp parallel num_threads(plan.threads)
-  pass_in_team(plan, omp_get_thread_num(), omp_get_num_threads(), t_gather);
+  ThreadTeam::shared().run(plan.threads, [&](int member, int size) { pass_in_team(plan, member, size, t_gather); });
   end_pass(plan, timed_from, t_gather, plan.timed ? omp_get_wtime() : 0.0);
 }
 

@@ -301,6 +301,9 @@ void Simulation::step() {
   const bool list_sized = neighbors_.valid_for(p_.size());
   const std::vector<Vec3>& x_build = neighbors_.positions_at_build();
   double max_disp2 = 0.0;  // a max: the same whatever the order, so threads cannot change it
+  // Each member writes its own entry (no reset here: a line written by this thread would then
+  // cross to the thread that writes it next).
+  if (drift_parts_.size() != static_cast<std::size_t>(threads)) drift_parts_.assign(static_cast<std::size_t>(threads), DriftPart{});
   drift_disp2_.resize(p_.size());
   // Without a valid list there is no displacement to measure (the list is rebuilt anyway):
   // measure from the origin, into an array of its own (x_ref must not alias the positions).
@@ -313,7 +316,6 @@ void Simulation::step() {
   PassPlan plan;
   if (one_region) {
     plan = plan_pass(dt_, false, half, true, true);
-    if (drift_parts_.size() != static_cast<std::size_t>(threads)) drift_parts_.assign(static_cast<std::size_t>(threads), DriftPart{});
   }
   // Where the look-ahead (simulation.hpp) bounds this step's displacements within the skin,
   // the pass follows each thread's drift without a barrier, and the halo entries are written
@@ -348,11 +350,19 @@ void Simulation::step() {
   // The timeline's readings (time_thread_phases), in the steps whose passes follow the drifts.
   const bool time_phases = time_phases_ && without_barrier;
   if (time_phases && timeline_.threads.size() < static_cast<std::size_t>(threads)) timeline_.threads.resize(static_cast<std::size_t>(threads));
+  int team_size = 1;        // the threads the region got (a busy team gives one)
   bool whole_team = false;  // the region got the threads it asked for (else the timeline skips the step)
-#pragma omp parallel num_threads(threads) reduction(| : bad, crossed) reduction(max : max_disp2)
-  {
-    const std::int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
-    if (t == 0) whole_team = nt == threads;
+  const double t_requested = time_phases ? omp_get_wtime() : 0.0;
+  ThreadTeam::shared().run(threads, [&](int member, int size) {
+    const std::int64_t nt = size, t = member;
+    // This thread's checks, combined after the region (| and max: the same in any order).
+    DriftPart& mine = drift_parts_[static_cast<std::size_t>(t)];
+    int bad = 0, crossed = 0;
+    double max_disp2 = 0.0;
+    if (t == 0) {
+      team_size = size;
+      whole_team = nt == threads;
+    }
     ThreadPhases* phases = time_phases && nt == threads ? &timeline_.threads[static_cast<std::size_t>(t)] : nullptr;
     if (phases) phases->entered_s += omp_get_wtime() - t_start;
     const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
@@ -420,8 +430,8 @@ void Simulation::step() {
       const int me = static_cast<int>(t), team = static_cast<int>(nt);
       const bool halo_now = plan.use_halo && team == plan.threads;  // each fills what it drifted
       if (halo_now) fill_halo_of(me);
-      drift_parts_[static_cast<std::size_t>(me)] = {bad, max_disp2};
-#pragma omp barrier
+      mine = {bad, crossed, max_disp2};
+      ThreadTeam::shared().barrier();
       int any_bad = 0;
       double largest = 0.0;
       for (int u = 0; u < team; ++u) {
@@ -442,9 +452,19 @@ void Simulation::step() {
         kinetic_done = pass_now && kinetic_wanted && team == plan.threads;
       }
     }
+    if (ahead || !one_region) mine = {bad, crossed, max_disp2};  // (one region without: before its barrier)
+  });
+  for (int u = 0; u < team_size; ++u) {
+    const DriftPart& part = drift_parts_[static_cast<std::size_t>(u)];
+    bad |= part.bad;
+    crossed |= part.crossed;
+    max_disp2 = std::max(max_disp2, part.max_disp2);
   }
   const bool timed_step = time_phases && passed && whole_team;
-  if (timed_step) timeline_.joined_s += omp_get_wtime() - t_start;
+  if (timed_step) {
+    timeline_.requested_s += t_requested - t_start;
+    timeline_.joined_s += omp_get_wtime() - t_start;
+  }
   if (bad) report_fault();
   // The bound held (it cannot fail: the triangle inequality); were it to, the pass would
   // have used a list the one-thread run rebuilds first.
@@ -587,12 +607,10 @@ Sym3 Simulation::kinetic_tensor() const {
   };
   const int threads = thread_count();
   if (threads > 1) {
-#pragma omp parallel num_threads(threads)
-    {
-      const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(omp_get_thread_num()),
-                                                      static_cast<std::size_t>(omp_get_num_threads()));
+    ThreadTeam::shared().run(threads, [&](int member, int size) {
+      const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(member), static_cast<std::size_t>(size));
       sum_blocks(b_first, b_last);
-    }
+    });
   } else {
     sum_blocks(0, nblocks);
   }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dustagg/box/periodic_box.hpp"
+#include "dustagg/core/thread_team.hpp"
 #include "dustagg/neighbor/verlet_list.hpp"
 #include "dustagg/physics/contact_law.hpp"
 #include "dustagg/engine/contact_table.hpp"
@@ -284,9 +285,10 @@ class Simulation {
   std::vector<Vec3> no_list_ref_;         // zeros: the drift's reference when the list is not sized
   struct alignas(64) DriftPart {  // one thread's part of the drift's checks (a cache line each)
     int bad = 0;
+    int crossed = 0;
     double max_disp2 = 0.0;
   };
-  std::vector<DriftPart> drift_parts_;  // one per thread, for the step's one region
+  std::vector<DriftPart> drift_parts_;  // one per thread, for the step's region
 
   // The look-ahead that lets a step's pass follow each thread's own drift without a barrier
   // (step()): the neighbour list's test needs every monomer's displacement after the drift,

@@ -61,8 +61,9 @@ struct StepTimings {
 // For benchmarks (Simulation::time_thread_phases): when each thread of a step reached each
 // part of it, in seconds after the step began, summed over the steps whose threads went from
 // their own drift to the pass (the look-ahead's steps; the others are not counted). Divided
-// by `steps`, the timeline of a mean step: what a thread waits for, and how long the team's
-// start and end take. Five clock readings per thread and two per step.
+// by `steps`, the timeline of a mean step: what a thread waits for, and how long the step's
+// serial set-up and the team's start and end take. Five clock readings per thread and three
+// per step.
 struct alignas(64) ThreadPhases {  // one thread's, a cache line of its own
   double entered_s = 0.0;       // inside the step's parallel region
   double halo_written_s = 0.0;  // its halo entries written and flagged
@@ -73,7 +74,8 @@ struct alignas(64) ThreadPhases {  // one thread's, a cache line of its own
 struct StepTimeline {
   std::uint64_t steps = 0;
   std::vector<ThreadPhases> threads;
-  double joined_s = 0.0;  // the parallel region ended
+  double requested_s = 0.0;  // the serial set-up done, the parallel region asked for
+  double joined_s = 0.0;     // the parallel region ended
   double done_s = 0.0;    // the step returned
 };
 

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
-
-#include <omp.h>
 
 #include "dustagg/core/prefix_sum.hpp"
 
@@ -30,7 +29,7 @@ void VerletList::set_reach(std::vector<double> reach_m, double margin_m) {
     throw std::invalid_argument("neighbour reach: two of the largest radii and the margin exceed the cutoff");
 }
 
-void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads) {
+void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads, ThreadTeam* team) {
   const double range = cutoff_ + skin_;
   const double range2 = range * range;
   const Vec3& L = box.length();
@@ -131,15 +130,15 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
   for (auto& part : thread_pairs_) part.clear();  // the team may come smaller than asked
   constexpr std::size_t kChunk = 512;
   const std::int64_t chunks = static_cast<std::int64_t>((n + kChunk - 1) / kChunk);
-#pragma omp parallel num_threads(threads)
-  {
+  std::atomic<std::int64_t> next_chunk{0};  // the next chunk a thread takes
+  auto find_pairs = [&](int member, int) {
     // A vector of this thread's own while it grows (its capacity kept from build to build):
     // the vectors' headers in thread_pairs_ share a cache line, which each push_back would
     // pull from the other core.
     std::vector<NeighborPair> out;
-    out.swap(thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())]);
-#pragma omp for schedule(dynamic, 1)
-    for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+    out.swap(thread_pairs_[static_cast<std::size_t>(member)]);
+    for (std::int64_t chunk = next_chunk.fetch_add(1, std::memory_order_relaxed); chunk < chunks;
+         chunk = next_chunk.fetch_add(1, std::memory_order_relaxed)) {
       const std::size_t m_begin = static_cast<std::size_t>(chunk) * kChunk;
       const std::size_t m_end = std::min(m_begin + kChunk, n);
       std::array<std::array<std::uint32_t, 2>, 18> ranges;  // the cell's ranges of sorted places
@@ -208,8 +207,9 @@ void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int t
         }
       }
     }
-    out.swap(thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())]);
-  }
+    out.swap(thread_pairs_[static_cast<std::size_t>(member)]);
+  };
+  (team ? *team : ThreadTeam::shared()).run(threads, find_pairs);
   // The counting sort: rows by i, then each row's few partners by j.
   std::vector<std::uint32_t>& row_start = row_start_;
   row_start.assign(n + 1, 0);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "dustagg/box/periodic_box.hpp"
+#include "dustagg/core/thread_team.hpp"
 #include "dustagg/core/vec3.hpp"
 
 namespace dustagg {
@@ -34,8 +35,9 @@ class VerletList {
   VerletList(double cutoff_m, double skin_m);
 
   // Rebuilds the list; pairs come sorted by (i, j), whatever the cell layout, and the same
-  // on any number of threads (OpenMP; the particles split into one range per thread).
-  void build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads = 1);
+  // on any number of threads (the particles in chunks that the threads take as they come
+  // free). `team`: the threads to use; none: the program's (ThreadTeam::shared()).
+  void build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads = 1, ThreadTeam* team = nullptr);
   // Per-particle reach (the radii) and the margin beyond contact (the largest delta_c) of the
   // pairs' own ranges; reach_i + reach_j + margin must not exceed the cutoff. Empty: the
   // cutoff for every pair.
