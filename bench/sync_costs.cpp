@@ -1,19 +1,23 @@
 // What two threads pay to meet on this machine, the costs behind the two-thread speed-up of
-// a step (docs/performance.md, "Two threads"): an OpenMP parallel region
-// started and ended (a step opens three or four), an OpenMP barrier, a barrier that only
-// spins, and the round trip of one cache line between the two threads (what every datum
-// that one thread writes and the other reads costs at least).
+// a step (docs/performance.md, "Two threads"): a part of the engine's thread team
+// (core/thread_team.hpp) started and ended (a step runs one), its barrier, the same with
+// OpenMP (a parallel region and its barrier, which the engine used before), a barrier that
+// only spins, and the round trip of one cache line between the two threads (what every
+// datum that one thread writes and the other reads costs at least).
 //
 //   build/bench/dustagg_sync [REPEATS=200000]
 //
 // Prints the median of three measurements of each, in microseconds.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <omp.h>
+#include <thread>
 #include <vector>
 
+#include "dustagg/core/thread_team.hpp"
 #include "line_round_trip.hpp"
 
 namespace {
@@ -44,6 +48,26 @@ double median_of_three(double (*measure)(int), int repeats) {
   for (int k = 0; k < 3; ++k) t.push_back(measure(repeats));
   std::sort(t.begin(), t.end());
   return t[1];
+}
+
+double team_part_us(int repeats) {
+  volatile int sink = 0;
+  dustagg::ThreadTeam& team = dustagg::ThreadTeam::shared();
+  const double t0 = omp_get_wtime();
+  for (int r = 0; r < repeats; ++r) team.run(2, [&](int member, int) { sink = sink + member; });
+  return (omp_get_wtime() - t0) / repeats * 1e6;
+}
+
+double team_barrier_us(int repeats) {
+  double t0 = 0.0, t1 = 0.0;
+  dustagg::ThreadTeam& team = dustagg::ThreadTeam::shared();
+  team.run(2, [&](int member, int) {
+    team.barrier();
+    if (member == 0) t0 = omp_get_wtime();
+    for (int r = 0; r < repeats; ++r) team.barrier();
+    if (member == 0) t1 = omp_get_wtime();
+  });
+  return (t1 - t0) / repeats * 1e6;
 }
 
 double region_us(int repeats) {
@@ -108,9 +132,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("two threads, medians of 3 x %d:\n", repeats);
+  // (OpenMP's idle worker spins for some milliseconds after a region: let it go to sleep
+  // before the team's measurements, which it would otherwise compete with for a CPU.)
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::printf("  a part of the engine's thread team started and ended: %.2f us\n", median_of_three(team_part_us, repeats));
+  std::printf("  the team's barrier: %.2f us\n", median_of_three(team_barrier_us, repeats));
   std::printf("  an OpenMP parallel region started and ended: %.2f us\n", median_of_three(region_us, repeats));
   std::printf("  an OpenMP barrier: %.2f us\n", median_of_three(omp_barrier_us, repeats));
   std::printf("  a spinning barrier: %.2f us\n", median_of_three(spin_barrier_us, repeats));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::printf("  a cache line there and back between the threads: %.3f us\n", median_of_three(line_round_trip_us, repeats));
   return 0;
 }
