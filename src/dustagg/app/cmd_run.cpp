@@ -39,7 +39,7 @@ void register_run(CLI::App& app) {
   cmd->add_option("-o,--output", o->request.out_dir, "output folder (new or empty, or the run's own with --resume)")->required();
   cmd->add_flag("--overwrite", o->request.overwrite, "replace a finished or unfinished run in the output folder");
   cmd->add_flag("--resume", o->request.resume, "continue the run in the output folder from its newest intact checkpoint");
-  cmd->add_option("--threads", o->threads, "OpenMP threads (results do not depend on it; default 1 or OMP_NUM_THREADS)")
+  cmd->add_option("--threads", o->threads, "threads of the step (results do not depend on it; default 1 or OMP_NUM_THREADS)")
       ->check(CLI::Range(1, 1024));
   cmd->callback([o] {
     if (o->threads > 0) omp_set_num_threads(o->threads);
