@@ -75,7 +75,14 @@ void ThreadTeam::start_workers(int count) {
 }
 
 void ThreadTeam::run_erased(int threads, Call call, void* body) {
-  if (threads - 1 > workers()) start_workers(threads - 1);
+  if (threads - 1 > workers()) {
+    try {
+      start_workers(threads - 1);
+    } catch (...) {  // no threads to be had: the team stays usable, this part fails
+      busy_.store(false, std::memory_order_release);
+      throw;
+    }
+  }
   call_ = call;
   body_ = body;
   size_ = threads;
