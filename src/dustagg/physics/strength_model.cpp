@@ -39,7 +39,7 @@ double CalibratedPrefactor::sigma_C(double x) const {
 
 const CalibratedPrefactor& dustagg_calibration() {
   // studies/universality/trend.json (test StrengthModel.TheCalibrationIsTheStudys).
-  static const CalibratedPrefactor c{0.15323, 0.01147, 9.3358e-05, 1.4513e-05, 3.5993e-05, 0.0002287, 0.008422};
+  static const CalibratedPrefactor c{0.15293, 0.01123, 9.2681e-05, 1.4085e-05, 3.5454e-05, 0.0002287, 0.008422};
   return c;
 }
 
