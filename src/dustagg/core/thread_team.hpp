@@ -1,17 +1,17 @@
 // A team of threads that lives from one parallel part of a step to the next: the calling
 // thread is member 0, the others are workers that wait between parts by spinning on one
 // counter (then, after a while without work, asleep in the kernel). Starting a part costs
-// the workers one cache line from the caller's core, ending it one line back; an OpenMP
-// parallel region (libgomp) took 2.1 us to start and 1 us to end on two cores of different
-// dies (docs/performance.md), several per cent of a step of 4096 monomers.
+// the workers one cache line from the caller's core, ending it one line back: 0.9 us with
+// the two cores on different dies, where an OpenMP parallel region (libgomp) takes 2.9 us
+// (bench/sync_costs.cpp, docs/performance.md), several per cent of a step of 4096 monomers.
 //
 //   ThreadTeam::shared().run(threads, [&](int member, int size) { ... barrier(); ... });
 //
 // One team serves the whole program (ThreadTeam::shared(), as OpenMP has one pool), so that
 // the workers of one simulation never wait beside another's. While one caller runs a part,
 // another caller's run() (another thread of the program, or a part that calls run() again)
-// gets a team of one: its body runs on its own thread alone (size 1), which every caller of
-// the engine handles, as it handles an OpenMP team smaller than asked for.
+// gets a team of one: its body runs on its own thread alone (size 1), which every part of
+// the engine handles (each splits its work over the team it gets).
 #pragma once
 
 #include <atomic>
