@@ -414,7 +414,7 @@ void Simulation::step() {
           }
       }
       if (phases) phases->halo_read_s += omp_get_wtime() - t_start;
-      if (me == 0) t_pass = omp_get_wtime();
+      if (me == 0 || plan.time_threads) mine.pass_began_s = omp_get_wtime();
       pass_in_team(plan, me, team, t_gather, true);
       if (kinetic_wanted)
         for (std::size_t kb = b_first; kb < b_last; ++kb) kinetic_blocks_[kb] = kinetic_of_block(kb);
@@ -430,7 +430,9 @@ void Simulation::step() {
       const int me = static_cast<int>(t), team = static_cast<int>(nt);
       const bool halo_now = plan.use_halo && team == plan.threads;  // each fills what it drifted
       if (halo_now) fill_halo_of(me);
-      mine = {bad, crossed, max_disp2};
+      mine.bad = bad;
+      mine.crossed = crossed;
+      mine.max_disp2 = max_disp2;
       ThreadTeam::shared().barrier();
       int any_bad = 0;
       double largest = 0.0;
@@ -440,7 +442,7 @@ void Simulation::step() {
       }
       const bool pass_now = !any_bad && !neighbors_.exceeds_skin(largest, box_);
       if (pass_now) {
-        if (me == 0) t_pass = omp_get_wtime();
+        if (me == 0 || plan.time_threads) mine.pass_began_s = omp_get_wtime();
         pass_in_team(plan, me, team, t_gather, halo_now);
         if (kinetic_wanted && team == plan.threads) {
           const auto [kb_first, kb_last] = blocks_of_thread(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
@@ -452,13 +454,24 @@ void Simulation::step() {
         kinetic_done = pass_now && kinetic_wanted && team == plan.threads;
       }
     }
-    if (ahead || !one_region) mine = {bad, crossed, max_disp2};  // (one region without: before its barrier)
+    if (ahead || !one_region) {  // (one region without the look-ahead: before its barrier)
+      mine.bad = bad;
+      mine.crossed = crossed;
+      mine.max_disp2 = max_disp2;
+    }
   });
   for (int u = 0; u < team_size; ++u) {
     const DriftPart& part = drift_parts_[static_cast<std::size_t>(u)];
     bad |= part.bad;
     crossed |= part.crossed;
     max_disp2 = std::max(max_disp2, part.max_disp2);
+  }
+  // The pass began with the first thread's (where each thread timed its own, every thread's
+  // busy time then lies within the pass's; a thread may start before the first member).
+  if (passed) {
+    t_pass = drift_parts_[0].pass_began_s;
+    if (plan.time_threads)
+      for (int u = 1; u < team_size; ++u) t_pass = std::min(t_pass, drift_parts_[static_cast<std::size_t>(u)].pass_began_s);
   }
   const bool timed_step = time_phases && passed && whole_team;
   if (timed_step) {

@@ -287,6 +287,7 @@ class Simulation {
     int bad = 0;
     int crossed = 0;
     double max_disp2 = 0.0;
+    double pass_began_s = 0.0;  // when its pass began (the pass's timing starts at the earliest)
   };
   std::vector<DriftPart> drift_parts_;  // one per thread, for the step's region
 
