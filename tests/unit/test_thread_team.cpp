@@ -14,6 +14,19 @@
 
 using namespace dustagg;
 
+namespace {
+
+// The size of the team that the next part gets (the caller's member reads it).
+int size_of_a_part(ThreadTeam& team) {
+  int size_seen = 0;
+  team.run(2, [&](int member, int size) {
+    if (member == 0) size_seen = size;
+  });
+  return size_seen;
+}
+
+}  // namespace
+
 TEST(ThreadTeam, EveryMemberRunsEachPartOnceOnItsOwnThread) {
   ThreadTeam team;
   for (int threads : {1, 2, 3, 2}) {
@@ -83,11 +96,7 @@ TEST(ThreadTeam, ACallerThatFindsTheTeamBusyRunsAlone) {
   EXPECT_EQ(outer_size, 2);
   EXPECT_EQ(nested_size, 1);
   EXPECT_EQ(other_size, 1);
-  int after = 0;  // the team is free again
-  team.run(2, [&](int member, int size) {
-    if (member == 0) after = size;
-  });
-  EXPECT_EQ(after, 2);
+  EXPECT_EQ(size_of_a_part(team), 2);  // the team is free again
 }
 
 TEST(ThreadTeam, AnExceptionOfTheCallerComesOutOnceTheWorkersAreDone) {
@@ -101,11 +110,7 @@ TEST(ThreadTeam, AnExceptionOfTheCallerComesOutOnceTheWorkersAreDone) {
                         }),
                std::runtime_error);
   EXPECT_EQ(worker_done.load(), 1);
-  int size_after = 0;
-  team.run(2, [&](int member, int size) {
-    if (member == 0) size_after = size;
-  });
-  EXPECT_EQ(size_after, 2);
+  EXPECT_EQ(size_of_a_part(team), 2);
 }
 
 TEST(ThreadTeam, AWorkerAsleepBetweenPartsWakesForTheNext) {

@@ -350,8 +350,7 @@ void Simulation::step() {
   // The timeline's readings (time_thread_phases), in the steps whose passes follow the drifts.
   const bool time_phases = time_phases_ && without_barrier;
   if (time_phases && timeline_.threads.size() < static_cast<std::size_t>(threads)) timeline_.threads.resize(static_cast<std::size_t>(threads));
-  int team_size = 1;        // the threads the region got (a busy team gives one)
-  bool whole_team = false;  // the region got the threads it asked for (else the timeline skips the step)
+  int team_size = 1;  // the threads the region got (a busy team gives one; the timeline then skips the step)
   const double t_requested = time_phases ? omp_get_wtime() : 0.0;
   ThreadTeam::shared().run(threads, [&](int member, int size) {
     const std::int64_t nt = size, t = member;
@@ -359,10 +358,12 @@ void Simulation::step() {
     DriftPart& mine = drift_parts_[static_cast<std::size_t>(t)];
     int bad = 0, crossed = 0;
     double max_disp2 = 0.0;
-    if (t == 0) {
-      team_size = size;
-      whole_team = nt == threads;
-    }
+    auto leave_checks = [&] {
+      mine.bad = bad;
+      mine.crossed = crossed;
+      mine.max_disp2 = max_disp2;
+    };
+    if (t == 0) team_size = size;
     ThreadPhases* phases = time_phases && nt == threads ? &timeline_.threads[static_cast<std::size_t>(t)] : nullptr;
     if (phases) phases->entered_s += omp_get_wtime() - t_start;
     const auto [b_first, b_last] = blocks_of_thread(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
@@ -430,9 +431,7 @@ void Simulation::step() {
       const int me = static_cast<int>(t), team = static_cast<int>(nt);
       const bool halo_now = plan.use_halo && team == plan.threads;  // each fills what it drifted
       if (halo_now) fill_halo_of(me);
-      mine.bad = bad;
-      mine.crossed = crossed;
-      mine.max_disp2 = max_disp2;
+      leave_checks();
       ThreadTeam::shared().barrier();
       int any_bad = 0;
       double largest = 0.0;
@@ -454,11 +453,7 @@ void Simulation::step() {
         kinetic_done = pass_now && kinetic_wanted && team == plan.threads;
       }
     }
-    if (ahead || !one_region) {  // (one region without the look-ahead: before its barrier)
-      mine.bad = bad;
-      mine.crossed = crossed;
-      mine.max_disp2 = max_disp2;
-    }
+    if (ahead || !one_region) leave_checks();  // (one region without the look-ahead: before its barrier)
   });
   for (int u = 0; u < team_size; ++u) {
     const DriftPart& part = drift_parts_[static_cast<std::size_t>(u)];
@@ -473,7 +468,7 @@ void Simulation::step() {
     if (plan.time_threads)
       for (int u = 1; u < team_size; ++u) t_pass = std::min(t_pass, drift_parts_[static_cast<std::size_t>(u)].pass_began_s);
   }
-  const bool timed_step = time_phases && passed && whole_team;
+  const bool timed_step = time_phases && passed && team_size == threads;
   if (timed_step) {
     timeline_.requested_s += t_requested - t_start;
     timeline_.joined_s += omp_get_wtime() - t_start;
