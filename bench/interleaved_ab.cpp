@@ -41,7 +41,10 @@
 // read at each part of each thread's step (Simulation::time_thread_phases), then as many on one
 // thread, and prints the mean step's timeline: when each thread entered the step's region,
 // had written its halo entries, had drifted, had the other's halo entries, had done its pass;
-// when the region ended and the step returned; beside the one-thread step.
+// when the region ended and the step returned; beside the one-thread step. Then every step of
+// both runs (the neighbour rebuilds and the steps with a barrier too) by part, as StepTimings
+// books them: on two threads "drift" runs to the first thread's pass and so holds the halo
+// entries and the wait for the others'; "pass" holds the region's end and the reductions.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -52,6 +55,7 @@
 #include <limits>
 #include <omp.h>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "benchmark_aggregate.hpp"
@@ -191,11 +195,16 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
 int report_timeline(Simulation& sim, int n, int turns, int steps, const Variant& one, const Variant& two) {
   const double round_trip_before = line_round_trip_ns();
   sim.time_thread_phases(true);
-  for (int t = 0; t < turns; ++t) seconds_for(sim, steps, two);
+  const StepTimings before_two = sim.timings();
+  double two_s = 0.0;
+  for (int t = 0; t < turns; ++t) two_s += seconds_for(sim, steps, two);
+  const StepTimings parts_two = sim.timings() - before_two;
   const StepTimeline timeline = sim.timeline();
   sim.time_thread_phases(false);
+  const StepTimings before_one = sim.timings();
   double one_s = 0.0;
   for (int t = 0; t < turns; ++t) one_s += seconds_for(sim, steps, one);
+  const StepTimings parts_one = sim.timings() - before_one;
   const double one_step_us = 1e6 * one_s / (static_cast<double>(turns) * steps);
   if (timeline.steps == 0) {
     std::printf("timeline: no step took the pass after each thread's own drift\n");
@@ -213,6 +222,12 @@ int report_timeline(Simulation& sim, int n, int turns, int steps, const Variant&
   }
   std::printf("region ended %.2f, step done %.2f; one thread's step %.2f (half of it %.2f)\n", timeline.joined_s * per,
               timeline.done_s * per, one_step_us, 0.5 * one_step_us);
+  // Every step, the neighbour rebuilds and the steps that took a barrier included, by part.
+  const double all = 1e6 / (static_cast<double>(turns) * steps);
+  std::printf("every step, per step in us:  %8s %8s %10s %8s %8s %8s\n", "step", "drift", "neighbour", "pass", "gather", "other");
+  for (const auto& [name, parts, wall_s] : {std::tuple{"two threads", parts_two, two_s}, std::tuple{"one thread", parts_one, one_s}})
+    std::printf("%-28s %8.2f %8.2f %10.2f %8.2f %8.2f %8.2f\n", name, wall_s * all, parts.drift_s * all, parts.neighbor_s * all,
+                parts.contact_pass_s * all, parts.shared_gather_s * all, parts.other_s(wall_s) * all);
   std::printf("a cache line between the two threads and back: %.0f ns before, %.0f ns after\n", round_trip_before,
               line_round_trip_ns());
   return 0;

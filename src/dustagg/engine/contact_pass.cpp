@@ -316,6 +316,9 @@ void Simulation::assign_mirrors(int threads, const std::vector<int>& owner_of) {
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {
+  // The split it has already: its owners stand (assigning them again costs O(N + pairs),
+  // 63 us at N = 16384, which a caller that restores the split every few steps would pay).
+  if (shares == thread_share_) return;
   thread_share_ = std::move(shares);
   owners_for_threads_ = 0;  // assign_owners() again before the next pass
 }
