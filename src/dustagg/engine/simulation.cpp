@@ -383,8 +383,12 @@ void Simulation::step() {
     if (phases) phases->halo_written_s += omp_get_wtime() - t_start;
     const UniformMonomer same = uniform_ ? UniformMonomer{inv_mass_[0], inv_inertia_[0], p_.radius[0]} : UniformMonomer{};
     auto drift = uniform_ ? kick_and_drift<true> : kick_and_drift<false>;
-    bad |= drift(i_first, i_last, half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(), inv_inertia_.data(), same,
-                 x_ref, drift_disp2_.data());
+    // In pieces of a block: the loop over a thread's whole range ran at 60-70% of this speed at
+    // times, on the same code (docs/performance.md, "the drift in pieces"). The same bits.
+    const std::int64_t piece = static_cast<std::int64_t>(kParticleBlock);
+    for (std::int64_t from = i_first; from < i_last; from += piece)
+      bad |= drift(from, std::min(i_last, from + piece), half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(),
+                   inv_inertia_.data(), same, x_ref, drift_disp2_.data());
     // Then, one by one, what the marked ones need: the remap into the box (and its kinetic
     // jump) and the minimum-image displacement; the others' displacement is already known.
     for (std::int64_t i = i_first; i < i_last; ++i) {
