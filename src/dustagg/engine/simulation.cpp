@@ -383,8 +383,9 @@ void Simulation::step() {
     if (phases) phases->halo_written_s += omp_get_wtime() - t_start;
     const UniformMonomer same = uniform_ ? UniformMonomer{inv_mass_[0], inv_inertia_[0], p_.radius[0]} : UniformMonomer{};
     auto drift = uniform_ ? kick_and_drift<true> : kick_and_drift<false>;
-    // In pieces of a block: the loop over a thread's whole range ran at 60-70% of this speed at
-    // times, on the same code (docs/performance.md, "the drift in pieces"). The same bits.
+    // In pieces of a block (the same bits): 1.00-1.02x of one loop over the range in the same
+    // build; builds differ by more than that with where their code lies (docs/performance.md,
+    // "Code placement").
     const std::int64_t piece = static_cast<std::int64_t>(kParticleBlock);
     for (std::int64_t from = i_first; from < i_last; from += piece)
       bad |= drift(from, std::min(i_last, from + piece), half, dt_, limit * limit, box_.length(), p_, inv_mass_.data(),
