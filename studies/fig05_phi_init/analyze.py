@@ -14,8 +14,9 @@ And DIR/fig05_v_b.csv: the same aggregates at phi_init 0.3 and 0.5 stretched at 
 c_s,eff(phi_init) (runs_v_b_0.1cs/, the default before v_b was held to 0.1 v_break, 0.12 and
 0.20 v_break there) beside the default's runs, seed by seed. And DIR/fig05_n4096_low.csv: the
 two loosest points at N = 4096 (low_phi_n4096/), run by run, as fig05_runs.csv; and
-DIR/fig05_n16384_low.csv: phi_init 0.02 at N = 16384 stretched on past 0.4 phi_init
-(low_phi_n16384/), with in fig05_fit.json the fit over the maxima with that point added."""
+DIR/fig05_n16384_low.csv: phi_init 0.02 and 0.01 at N = 16384 stretched on past 0.4 phi_init
+(low_phi_n16384/, lowest_phi_n16384/), with in fig05_fit.json the fit over the maxima with
+those points added."""
 import glob
 import json
 import os
@@ -111,10 +112,16 @@ def v_b_rows(runs):
     return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
 
 
-def low_phi_runs(folder, n, csv_path):
-    """The runs kept in HERE/folder (none if it holds none), written to csv_path and printed."""
-    path = os.path.join(HERE, folder)
-    rows = run_rows(path) if os.path.isdir(os.path.join(path, "runs")) else []
+def low_phi_runs(folders, n, csv_path):
+    """The runs kept in HERE/folder for each folder (none if it holds none), written to csv_path
+    and printed."""
+    if isinstance(folders, str):
+        folders = (folders,)
+    rows = []
+    for folder in folders:
+        path = os.path.join(HERE, folder)
+        rows += run_rows(path) if os.path.isdir(os.path.join(path, "runs")) else []
+    rows.sort(key=lambda r: (r["phi_init"], r["seed"]))
     if rows:
         dustagg.write_csv(csv_path, rows)
     for r in rows:
@@ -125,16 +132,18 @@ def low_phi_runs(folder, n, csv_path):
 
 
 def fit_with_low_point(points, low):
-    """The fit over the maxima with the mean of the low-phi runs that reached their maximum added
-    (None if none did)."""
+    """The fit over the maxima with, for each low phi_init, the mean of its runs that reached their
+    maximum added (None if none did)."""
     done = [r for r in low if not r["maximum_at_stop"]]
     if not done:
         return None
     true_points = [p for p in points if p["lower_bounds"] == 0]
-    low_phi = done[0]["phi_init"]
-    low_mean = statistics.mean(r["P_max_Pa"] for r in done if r["phi_init"] == low_phi)
-    return {**fit([low_phi] + [p["phi_init"] for p in true_points], [low_mean] + [p["P_max_mean_Pa"] for p in true_points]),
-            "low_seeds": sorted(r["seed"] for r in done if r["phi_init"] == low_phi)}
+    low_phis = sorted({r["phi_init"] for r in done})
+    low_means = [statistics.mean(r["P_max_Pa"] for r in done if r["phi_init"] == phi) for phi in low_phis]
+    seeds = [sorted(r["seed"] for r in done if r["phi_init"] == phi) for phi in low_phis]
+    return {**fit(low_phis + [p["phi_init"] for p in true_points], low_means + [p["P_max_mean_Pa"] for p in true_points]),
+            # one phi_init: its seeds as a list (the form the committed tables have); several: one list each
+            "low_seeds": seeds[0] if len(seeds) == 1 else seeds}
 
 
 def plot(png, runs, points, f, low, low16):
@@ -159,7 +168,8 @@ def plot(png, runs, points, f, low, low16):
                 ms=6, ls="none", label="N = 4096 (phi_init 0.01, 0.02)")
     if low16:
         ax.plot([r["phi_init"] for r in low16], [r["P_max_Pa"] for r in low16], "D", color="C3", ms=6, ls="none",
-                label="N = 16384 at 0.02, stretched on past 0.4 phi_init")
+                label=f"N = 16384 at {', '.join(f'{phi:g}' for phi in sorted({r['phi_init'] for r in low16}))}, "
+                      "stretched on past 0.4 phi_init")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("phi_init")
@@ -178,7 +188,8 @@ def main():
     dustagg.write_csv(os.path.join(args.out, "fig05_runs.csv"), runs)
     dustagg.write_csv(os.path.join(args.out, "fig05.csv"), points)
     low = low_phi_runs("low_phi_n4096", 4096, os.path.join(args.out, "fig05_n4096_low.csv"))
-    low16 = low_phi_runs("low_phi_n16384", 16384, os.path.join(args.out, "fig05_n16384_low.csv"))
+    # phi_init 0.02 (low_phi_n16384/) and 0.01 (lowest_phi_n16384/), stretched on
+    low16 = low_phi_runs(("low_phi_n16384", "lowest_phi_n16384"), 16384, os.path.join(args.out, "fig05_n16384_low.csv"))
     with_low = fit_with_low_point(points, low16)
     if with_low:
         f["true_maxima_with_low_n16384"] = with_low
