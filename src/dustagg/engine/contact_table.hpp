@@ -22,6 +22,18 @@ class ContactTable {
     for (std::vector<double>* a : components()) a->assign(pairs, 0.0);
   }
   std::size_t size() const { return bonded_.size(); }
+  // `pairs` entries that keep what they held (new ones none bonded): clear() each range before
+  // it is used, on the thread that will step it.
+  void resize(std::size_t pairs) {
+    bonded_.resize(pairs, 0);
+    for (std::vector<double>* a : components()) a->resize(pairs, 0.0);
+  }
+  // Entries [first, last) none bonded, their states zero.
+  void clear(std::size_t first, std::size_t last) {
+    std::fill(bonded_.begin() + static_cast<std::ptrdiff_t>(first), bonded_.begin() + static_cast<std::ptrdiff_t>(last), 0);
+    for (std::vector<double>* a : components())
+      std::fill(a->begin() + static_cast<std::ptrdiff_t>(first), a->begin() + static_cast<std::ptrdiff_t>(last), 0.0);
+  }
 
   bool bonded(std::size_t k) const { return bonded_[k] != 0; }
   void set_bonded(std::size_t k, bool b) { bonded_[k] = b ? 1 : 0; }

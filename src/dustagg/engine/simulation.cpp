@@ -1,6 +1,7 @@
 #include "dustagg/engine/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <thread>
 #include <cmath>
 #include <cstdio>
@@ -168,20 +169,41 @@ void Simulation::rebuild_neighbors() {
   const auto& pairs = neighbors_.pairs();
   const auto& old_pairs = neighbors_.previous_pairs();
   const ContactTable& old_contacts = previous_contacts_;
-  contacts_.assign(pairs.size());
-  // Both lists are sorted by (i, j): carry every contact over in one merge.
-  std::size_t k = 0;
-  for (std::size_t o = 0; o < old_pairs.size(); ++o) {
-    if (!old_contacts.bonded(o)) continue;
-    while (k < pairs.size() && pairs[k] < old_pairs[o]) ++k;
-    if (k == pairs.size() || !(pairs[k] == old_pairs[o]))
-      throw std::logic_error("neighbour rebuild lost a bonded pair: skin criterion violated");
-    contacts_.set_bonded(k, true);
-    contacts_.set_state(k, old_contacts.state(o));
-  }
-  pair_gap_m_.resize(pairs.size());
-  for (std::size_t q = 0; q < pairs.size(); ++q)
-    pair_gap_m_[q] = norm(box_.minimum_image(p_.x[pairs[q].i] - p_.x[pairs[q].j]).dr) - (p_.radius[pairs[q].i] + p_.radius[pairs[q].j]);
+  const std::size_t np = pairs.size();
+  contacts_.resize(np);
+  pair_gap_m_.resize(np);
+  // Both lists are sorted by (i, j): each thread carries over the contacts of its range of
+  // the new pairs in one merge, from the old pairs of the same span of (i, j) (the first
+  // thread's span open below, the last's above), and takes its pairs' gaps. Each entry is
+  // written alike on any thread count; on several, each range lands in the cache of a thread
+  // (on one, a serial merge and the serial sweeps of the gaps took 0.3 ms of a rebuild at N =
+  // 16384, on two threads 0.5 ms, their data written by both cores).
+  std::atomic<bool> lost{false};
+  auto carry_over = [&](int member, int size) {
+    const std::size_t k_first = np * static_cast<std::size_t>(member) / static_cast<std::size_t>(size);
+    const std::size_t k_last = np * static_cast<std::size_t>(member + 1) / static_cast<std::size_t>(size);
+    contacts_.clear(k_first, k_last);
+    auto old_from = [&](std::size_t k) {  // the first old pair at or after new pair k
+      return k < np ? static_cast<std::size_t>(std::lower_bound(old_pairs.begin(), old_pairs.end(), pairs[k]) - old_pairs.begin())
+                    : old_pairs.size();
+    };
+    const std::size_t o_last = member + 1 == size ? old_pairs.size() : old_from(k_last);
+    std::size_t k = k_first;
+    for (std::size_t o = member == 0 ? 0 : old_from(k_first); o < o_last; ++o) {
+      if (!old_contacts.bonded(o)) continue;
+      while (k < k_last && pairs[k] < old_pairs[o]) ++k;
+      if (k == k_last || !(pairs[k] == old_pairs[o])) {
+        lost.store(true, std::memory_order_relaxed);
+        return;
+      }
+      contacts_.set_bonded(k, true);
+      contacts_.set_state(k, old_contacts.state(o));
+    }
+    for (std::size_t q = k_first; q < k_last; ++q)
+      pair_gap_m_[q] = norm(box_.minimum_image(p_.x[pairs[q].i] - p_.x[pairs[q].j]).dr) - (p_.radius[pairs[q].i] + p_.radius[pairs[q].j]);
+  };
+  ThreadTeam::shared().run(thread_count(), carry_over);
+  if (lost.load(std::memory_order_relaxed)) throw std::logic_error("neighbour rebuild lost a bonded pair: skin criterion violated");
   const std::size_t n = p_.size();
   owners_for_threads_ = 0;  // the pairs changed: assign_owners() again before the next pass
   const std::size_t nblocks = (n + kParticleBlock - 1) / kParticleBlock;
