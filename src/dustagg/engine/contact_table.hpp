@@ -18,8 +18,8 @@ class ContactTable {
  public:
   // `pairs` entries, none bonded.
   void assign(std::size_t pairs) {
-    bonded_.assign(pairs, 0);
-    for (std::vector<double>* a : components()) a->assign(pairs, 0.0);
+    resize(pairs);
+    clear(0, pairs);
   }
   std::size_t size() const { return bonded_.size(); }
   // `pairs` entries that keep what they held (new ones none bonded): clear() each range before
