@@ -6,8 +6,12 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <omp.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "dustagg/core/prefix_sum.hpp"
 #include "dustagg/engine/simulation.hpp"
@@ -529,56 +533,62 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
   std::size_t slot_cursor = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t)] : 0;
   std::size_t slot_next = slot_cursor;  // the next slot this thread's pairs write
   const std::size_t slot_end = any_shared ? slot_pairs_of_thread_[static_cast<std::size_t>(t) + 1] : 0;
-  for (std::size_t b = b_first; b < b_last; ++b) {
-    BlockSums sums{};
-    const std::size_t k_end = block_begin_[b + 1];
-    // In chunks of a batch's capacity: the bonded pairs of a chunk are stepped together
-    // (step_batch), then every pair of the chunk is summed in pair order as before.
-    for (std::size_t k_chunk = block_begin_[b]; k_chunk < k_end; k_chunk += physics::BondedBatch::kCapacity) {
-      const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_end);
-      // The next chunk's lines that another core wrote last: its slots (read by their
-      // particle's thread in the last gather) and the halo entries its batch will read. Asked
-      // for a chunk ahead, their round trip between the cores overlaps this chunk's work.
-      for (const std::size_t ahead_end = k_chunk_end + physics::BondedBatch::kCapacity;
-           slot_cursor < slot_end && slot_pairs_[slot_cursor] < ahead_end; ++slot_cursor) {
-        const std::uint32_t k_ahead = slot_pairs_[slot_cursor];
-        __builtin_prefetch(&work_[slot_cursor], 1, 3);
-        const std::uint32_t j_ahead = pairs[k_ahead].j;
-        if (j_ahead >= remote_from) __builtin_prefetch(&halo_[shared_index_[j_ahead] - 1], 0, 3);
+  // In chunks of a batch's capacity over the thread's pairs: the bonded pairs of a chunk are
+  // stepped together (step_batch), then every pair of the chunk is summed in pair order into
+  // its block's sums. A chunk runs on across the end of a block (a block's pairs are rarely a
+  // multiple of a chunk): the block is closed (close_block) once its last pair is summed.
+  std::size_t b = b_first;  // the block whose pairs are being summed
+  std::size_t k_block_end = b_first < b_last ? block_begin_[b_first + 1] : 0;
+  BlockSums sums{};
+  for (std::size_t k_chunk = block_begin_[b_first]; k_chunk < k_thread_end; k_chunk += physics::BondedBatch::kCapacity) {
+    const std::size_t k_chunk_end = std::min(k_chunk + physics::BondedBatch::kCapacity, k_thread_end);
+    // The next chunk's lines that another core wrote last: its slots (read by their
+    // particle's thread in the last gather) and the halo entries its batch will read. Asked
+    // for a chunk ahead, their round trip between the cores overlaps this chunk's work.
+    for (const std::size_t ahead_end = k_chunk_end + physics::BondedBatch::kCapacity;
+         slot_cursor < slot_end && slot_pairs_[slot_cursor] < ahead_end; ++slot_cursor) {
+      const std::uint32_t k_ahead = slot_pairs_[slot_cursor];
+      __builtin_prefetch(&work_[slot_cursor], 1, 3);
+      const std::uint32_t j_ahead = pairs[k_ahead].j;
+      if (j_ahead >= remote_from) __builtin_prefetch(&halo_[shared_index_[j_ahead] - 1], 0, 3);
+    }
+    if (use_batch) step_batch<false>(run, k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
+    // First the pairs the batches did not finish, one at a time (their own states only);
+    // then every pair of the chunk adds its part in pair order, in a loop without calls,
+    // so that the sums stay in registers (a call clobbers every vector register).
+    const int lanes = static_cast<int>(k_chunk_end - k_chunk);
+    for (int lane = 0; lane < lanes; ++lane) {
+      const std::size_t k = k_chunk + static_cast<std::size_t>(lane);
+      if (use_batch && batch.needs_scalar[lane] == 0.0) {
+        source[lane] = LaneSource::kBatch;
+        continue;
       }
-      if (use_batch) step_batch<false>(run, k_chunk, k_chunk_end, dt_drift, batch, slips, slip_lane_of);
-      // First the pairs the batches did not finish, one at a time (their own states only);
-      // then every pair of the chunk adds its part in pair order, in a loop without calls,
-      // so that the sums stay in registers (a call clobbers every vector register).
-      const int lanes = static_cast<int>(k_chunk_end - k_chunk);
-      for (int lane = 0; lane < lanes; ++lane) {
-        const std::size_t k = k_chunk + static_cast<std::size_t>(lane);
-        if (use_batch && batch.needs_scalar[lane] == 0.0) {
-          source[lane] = LaneSource::kBatch;
+      if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
+        contacts_.set_state(k, slips.state(slip_lane_of[lane]));
+        source[lane] = LaneSource::kSlips;
+        continue;
+      }
+      // Most of the rest are pairs apart that stay apart (evaluate_pair's first test,
+      // without the call).
+      if (!contacts_.bonded(k)) {
+        if (pair_gap_m_[k] > closed) {  // still apart, without computing its distance
+          source[lane] = LaneSource::kApart;
+          ++sums.apart_skipped;
           continue;
         }
-        if (use_batch && batch.needs_scalar[lane] == 2.0 && slips.needs_scalar[slip_lane_of[lane]] == 0.0) {
-          contacts_.set_state(k, slips.state(slip_lane_of[lane]));
-          source[lane] = LaneSource::kSlips;
+        if (apart<false>(run, k, initial)) {
+          source[lane] = LaneSource::kApart;
           continue;
         }
-        // Most of the rest are pairs apart that stay apart (evaluate_pair's first test,
-        // without the call).
-        if (!contacts_.bonded(k)) {
-          if (pair_gap_m_[k] > closed) {  // still apart, without computing its distance
-            source[lane] = LaneSource::kApart;
-            ++sums.apart_skipped;
-            continue;
-          }
-          if (apart<false>(run, k, initial)) {
-            source[lane] = LaneSource::kApart;
-            continue;
-          }
-        }
-        source[lane] = evaluate_pair(run, k, dt_drift, initial, outcome[lane]) ? LaneSource::kOneActive
-                                                                                        : LaneSource::kOneLossesOnly;
       }
-      for (int lane = 0; lane < lanes; ++lane) {
+      source[lane] = evaluate_pair(run, k, dt_drift, initial, outcome[lane]) ? LaneSource::kOneActive
+                                                                                      : LaneSource::kOneLossesOnly;
+    }
+    for (int lane = 0; lane < lanes;) {
+      // The lanes of block b in this chunk, in a loop without calls; then, where the block's
+      // pairs end, its close (and that of any block without pairs after it).
+      const int segment_end = static_cast<int>(std::min<std::size_t>(k_chunk_end, k_block_end) - k_chunk);
+      for (; lane < segment_end; ++lane) {
         const std::size_t k = k_chunk + static_cast<std::size_t>(lane);
         if (prefetch && k + kPrefetchAhead < k_thread_end && pairs[k + kPrefetchAhead].j < remote_from) {
           const std::uint32_t j_ahead = pairs[k + kPrefetchAhead].j;
@@ -666,37 +676,18 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
           }
         }
       }
+      for (; k_chunk + static_cast<std::size_t>(lane) == k_block_end && b + 1 < b_last; k_block_end = block_begin_[b + 1]) {
+        block_sums_[b] = sums;
+        sums = BlockSums{};
+        close_block(plan, b++, look_ahead, next_speeds);
+      }
     }
+  }
+  // The thread's last block, and any without pairs after it.
+  for (; b < b_last; ++b) {
     block_sums_[b] = sums;
-    // The block's own monomers now have all their pairs (the list pairs i < j, so every
-    // pair of a monomer lies in its block or an earlier one of this thread, unless it is
-    // shared): their closing half kick, while their data are still in the cache.
-    // On several threads also the speed of each one's next drift, for the look-ahead (step()).
-    if (kick_dt != 0.0 && !look_ahead && !any_shared) {
-      const std::size_t i_first = b * kParticleBlock, i_end = std::min(i_first + kParticleBlock, p_.size());
-      (uniform_ ? closing_half_kick<true> : closing_half_kick<false>)(i_first, i_end, kick_dt, p_, inv_mass_.data(),
-                                                                      inv_inertia_.data());
-    }
-    if (kick_dt != 0.0 && !look_ahead && any_shared)
-      for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
-        if (shared_[i]) continue;
-        p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
-        p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
-      }
-    if (kick_dt != 0.0 && look_ahead && !any_shared) {
-      const std::size_t i_first = b * kParticleBlock, i_end = std::min(i_first + kParticleBlock, p_.size());
-      (uniform_ ? closing_half_kick_ahead<true> : closing_half_kick_ahead<false>)(
-          i_first, i_end, kick_dt, p_, inv_mass_.data(), inv_inertia_.data(), next_speeds.v2_bits, next_speeds.omega2_bits);
-    }
-    if (kick_dt != 0.0 && look_ahead && any_shared)
-      for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
-        if (shared_[i]) continue;
-        const Vec3 kick = p_.force[i] * (kick_dt * inv_mass_[i]);
-        const Vec3 spin_kick = p_.torque[i] * (kick_dt * inv_inertia_[i]);
-        p_.v[i] += kick;
-        p_.omega[i] += spin_kick;
-        next_speeds.add(p_.v[i] + kick, p_.omega[i] + spin_kick);
-      }
+    sums = BlockSums{};
+    close_block(plan, b, look_ahead, next_speeds);
   }
   if (kick_dt != 0.0) pass_max_v2_[static_cast<std::size_t>(t)] = {look_ahead ? next_speeds.max_v2() : kNoLookAhead, plan.serial};
   const double t_end = balance || time_threads ? omp_get_wtime() : 0.0;
@@ -711,6 +702,40 @@ void Simulation::pass_blocks_of(const PassPlan& plan, int t) {
     const double balanced_s = plan.after_own_drift ? t_end - drift_began_s_[static_cast<std::size_t>(t)].s : seconds;
     mine.speed[static_cast<std::size_t>(passes_since_balance_)] = balanced_s > 0.0 ? static_cast<double>(pairs_done) / balanced_s : 0.0;
   }
+}
+
+// Block b's own monomers now have all their pairs (the list pairs i < j, so every pair of a
+// monomer lies in its block or an earlier one of this thread, unless it is shared): their
+// closing half kick, while their data are still in the cache. On several threads also the
+// speed of each one's next drift, for the look-ahead (step()).
+void Simulation::close_block(const PassPlan& plan, std::size_t b, bool look_ahead, NextDriftSpeeds& next_speeds) {
+  const double kick_dt = plan.kick_dt;
+  const bool any_shared = plan.any_shared;
+  if (kick_dt != 0.0 && !look_ahead && !any_shared) {
+    const std::size_t i_first = b * kParticleBlock, i_end = std::min(i_first + kParticleBlock, p_.size());
+    (uniform_ ? closing_half_kick<true> : closing_half_kick<false>)(i_first, i_end, kick_dt, p_, inv_mass_.data(),
+                                                                    inv_inertia_.data());
+  }
+  if (kick_dt != 0.0 && !look_ahead && any_shared)
+    for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
+      if (shared_[i]) continue;
+      p_.v[i] += p_.force[i] * (kick_dt * inv_mass_[i]);
+      p_.omega[i] += p_.torque[i] * (kick_dt * inv_inertia_[i]);
+    }
+  if (kick_dt != 0.0 && look_ahead && !any_shared) {
+    const std::size_t i_first = b * kParticleBlock, i_end = std::min(i_first + kParticleBlock, p_.size());
+    (uniform_ ? closing_half_kick_ahead<true> : closing_half_kick_ahead<false>)(
+        i_first, i_end, kick_dt, p_, inv_mass_.data(), inv_inertia_.data(), next_speeds.v2_bits, next_speeds.omega2_bits);
+  }
+  if (kick_dt != 0.0 && look_ahead && any_shared)
+    for (std::size_t i = b * kParticleBlock, i_end = std::min(i + kParticleBlock, p_.size()); i < i_end; ++i) {
+      if (shared_[i]) continue;
+      const Vec3 kick = p_.force[i] * (kick_dt * inv_mass_[i]);
+      const Vec3 spin_kick = p_.torque[i] * (kick_dt * inv_inertia_[i]);
+      p_.v[i] += kick;
+      p_.omega[i] += spin_kick;
+      next_speeds.add(p_.v[i] + kick, p_.omega[i] + spin_kick);
+    }
 }
 
 void Simulation::pass_mirrors_of(const PassPlan& plan, int t) {
@@ -854,23 +879,50 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   }
 }
 
-void Simulation::prefetch_halo_of(int t) const {
-  const char* first = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t)]);
-  const char* last = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t) + 1]);
-  for (const char* a = first; a < last; a += 64) __builtin_prefetch(a, 1, 3);
+namespace {
+
+// Nine doubles (a halo entry) written past the caches. A halo entry's lines were read by
+// another core in the last pass: an ordinary store must take each line back from that core
+// first (0.2-0.4 us a line where the cores sit on different dies, and under x86's store order
+// every later store of this thread waits behind it), a streaming store does not; the reader
+// then takes the line from memory. The fill ends with a fence (end_halo_fill) that orders
+// these stores before the flag or barrier that publishes them.
+inline void stream_nine(double* dst, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double values[9] = {a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z};
+#if defined(__x86_64__)
+  for (int k = 0; k < 9; ++k) {
+    long long bits;
+    std::memcpy(&bits, &values[k], sizeof bits);
+    _mm_stream_si64(reinterpret_cast<long long*>(dst + k), bits);
+  }
+#else
+  std::memcpy(dst, values, sizeof values);
+#endif
 }
+
+inline void end_halo_fill() {
+#if defined(__x86_64__)
+  _mm_sfence();
+#endif
+}
+
+}  // namespace
 
 // The halo entries of the shared particles that thread t owns: their positions, velocities
 // and spins as the drift left them, which no thread changes before phase 2.
 void Simulation::fill_halo_of(int t) {
+  const bool streaming = settings_.tuning.halo_streaming_stores;
   const std::size_t s_last = shared_of_thread_[static_cast<std::size_t>(t) + 1];
   for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < s_last; ++s) {
     const std::uint32_t i = shared_particles_[s];
-    halo_[s] = {p_.x[i], p_.v[i], p_.omega[i]};
+    if (streaming) stream_nine(&halo_[s].x.x, p_.x[i], p_.v[i], p_.omega[i]);
+    else halo_[s] = {p_.x[i], p_.v[i], p_.omega[i]};
   }
+  if (streaming) end_halo_fill();
 }
 
 void Simulation::fill_halo_ahead_of(int t, double half_dt, double dt) {
+  const bool streaming = settings_.tuning.halo_streaming_stores;
   const std::size_t s_last = shared_of_thread_[static_cast<std::size_t>(t) + 1];
   for (std::size_t s = shared_of_thread_[static_cast<std::size_t>(t)]; s < s_last; ++s) {
     const std::uint32_t i = shared_particles_[s];
@@ -880,8 +932,10 @@ void Simulation::fill_halo_ahead_of(int t, double half_dt, double dt) {
     omega += p_.torque[i] * (half_dt * inv_inertia_[i]);
     x += v * dt;
     box_.wrap(x, v);
-    halo_[s] = {x, v, omega};
+    if (streaming) stream_nine(&halo_[s].x.x, x, v, omega);
+    else halo_[s] = {x, v, omega};
   }
+  if (streaming) end_halo_fill();
 }
 
 // Phases 1 and 2 for member `member` of a team of `team` threads, inside a parallel region:

@@ -57,6 +57,11 @@ struct EngineTuning {
   // cores and no gather follows the pass. Off: the earlier thread alone steps it and the
   // later one gathers its slots (phase 2).
   bool mirror_crossing_pairs = true;
+  // On several threads, the halo entries are written with streaming stores, past the caches:
+  // the other thread read their lines in the last pass, and an ordinary store must first take
+  // each line back from its core (docs/performance.md, "The halo's fill"). Off: ordinary
+  // stores.
+  bool halo_streaming_stores = true;
   // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
   // from registers rather than from per-monomer arrays. Off: always the arrays. For tests.
   bool uniform_monomer_drift = true;

@@ -85,7 +85,8 @@ class Simulation {
   }
 
   // Switches the options that never change a result (the SIMD batch, the prefetch, the
-  // thread balancer, one region a step, the halo, the owners' gather), so that they can be
+  // thread balancer, one region a step, the halo, the owners' gather, the mirrors, the halo's
+  // streaming stores), so that they can be
   // timed against each other on one state (bench/interleaved_ab.cpp).
   void set_result_neutral_options(bool batch_contact_pass, std::size_t prefetch_second_monomers_from,
                                   bool balance_threads = EngineTuning{}.balance_threads,
@@ -93,7 +94,8 @@ class Simulation {
                                   bool halo_copy = EngineTuning{}.halo_copy,
                                   bool owner_gathers = EngineTuning{}.owner_gathers,
                                   bool pass_after_own_drift = EngineTuning{}.pass_after_own_drift,
-                                  bool mirror_crossing_pairs = EngineTuning{}.mirror_crossing_pairs) {
+                                  bool mirror_crossing_pairs = EngineTuning{}.mirror_crossing_pairs,
+                                  bool halo_streaming_stores = EngineTuning{}.halo_streaming_stores) {
     settings_.tuning.batch_contact_pass = batch_contact_pass;
     settings_.tuning.prefetch_second_monomers_from = prefetch_second_monomers_from;
     settings_.tuning.balance_threads = balance_threads;
@@ -103,6 +105,7 @@ class Simulation {
     settings_.tuning.pass_after_own_drift = pass_after_own_drift;
     if (settings_.tuning.mirror_crossing_pairs != mirror_crossing_pairs) owners_for_threads_ = 0;  // the ownership changes
     settings_.tuning.mirror_crossing_pairs = mirror_crossing_pairs;
+    settings_.tuning.halo_streaming_stores = halo_streaming_stores;
   }
 
   // Sets dL/dt per axis [m/s]; each face then moves at half of it.
@@ -240,12 +243,12 @@ class Simulation {
     }
   };
   void gather_shared_range(const PassPlan& plan, std::size_t s_first, std::size_t s_last, NextDriftSpeeds& max_v2);
+  void close_block(const PassPlan& plan, std::size_t b, bool look_ahead, NextDriftSpeeds& next_speeds);
   void fill_halo_of(int t);
   // Thread t's halo entries as its coming drift will leave them (the same kick, drift and
   // remap, in the same operations: the same bits), written before that drift, so that the
   // other threads' passes need not wait for the whole of it.
   void fill_halo_ahead_of(int t, double half_dt, double dt);
-  void prefetch_halo_of(int t) const;  // asks for thread t's halo lines, to write, ahead of its fill
   // Phases 1 and 2 in a region (and first the halo, unless the caller filled it before a barrier).
   void pass_in_team(const PassPlan& plan, int member, int team, double& t_gather, bool halo_filled = false);
   void end_pass(const PassPlan& plan, double timed_from, double t_gather, double t_end);
@@ -432,9 +435,10 @@ class Simulation {
   // its neighbours along the curve, which its own thread writes in the same pass (their
   // closing kicks) and in the next drift: every such line crossed between the cores, at
   // 0.2-0.5 us each on a virtual machine whose vCPUs sit on different dies.
-  struct HaloEntry {
+  struct HaloEntry {  // nine doubles, written as such (stream_nine in contact_pass.cpp)
     Vec3 x, v, omega;
   };
+  static_assert(sizeof(HaloEntry) == 9 * sizeof(double), "a halo entry is nine consecutive doubles");
   std::vector<HaloEntry> halo_;
   // Monomer j's halo entry when j >= remote_from (a later thread's), else null: read in place.
   const HaloEntry* halo_of(std::uint32_t j, std::uint32_t remote_from) const {
