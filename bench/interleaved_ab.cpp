@@ -16,7 +16,8 @@
 // between the drift and the pass in every step, against the pass after each thread's own
 // drift where the look-ahead allows it), "mirror" (2 threads, the crossing pairs stepped by the
 // earlier thread alone, their forces on the later thread's monomers gathered from slots,
-// against both threads stepping them, each for its own monomer), "batch"
+// against both threads stepping them, each for its own monomer), "stream" (2 threads, the halo
+// written with ordinary stores against streaming ones), "batch"
 // (batch_contact_pass off against on), "prefetch" (the second monomers' prefetch never
 // against always; the other variants use the default), "timeline" (below). None of
 // these changes a result (the program checks that both copies end on the same bits). Prints
@@ -75,6 +76,7 @@ struct Variant {
   bool owner_gathers = EngineTuning{}.owner_gathers;
   bool after_own_drift = EngineTuning{}.pass_after_own_drift;
   bool mirrors = EngineTuning{}.mirror_crossing_pairs;
+  bool streaming = EngineTuning{}.halo_streaming_stores;
   int id = 0;  // 0: A, 1: B
 };
 
@@ -102,7 +104,7 @@ Simulation load(int n, const SimulationSettings& s) {
 double seconds_for(Simulation& sim, int steps, const Variant& v) {
   omp_set_num_threads(v.threads);
   sim.set_result_neutral_options(v.batch, v.prefetch_from, v.balance, v.one_region, v.halo, v.owner_gathers, v.after_own_drift,
-                                 v.mirrors);
+                                 v.mirrors, v.streaming);
   sim.set_thread_shares(v.balance ? balanced_split[v.id] : std::vector<double>{});
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0.0;
@@ -137,16 +139,18 @@ double quantile(std::vector<double> v, double q) {
 }
 
 // The two copies must end on the same bits: no variant may change a result.
-int check_same_trajectory(const Simulation (&sims)[2]) {
-  const Particles& p0 = sims[0].particles();
-  const Particles& p1 = sims[1].particles();
+int check_same_trajectory(const Simulation& a, const Simulation& b) {
+  const Particles& p0 = a.particles();
+  const Particles& p1 = b.particles();
   if (std::memcmp(p0.x.data(), p1.x.data(), p0.x.size() * sizeof(Vec3)) != 0 ||
       std::memcmp(p0.v.data(), p1.v.data(), p0.v.size() * sizeof(Vec3)) != 0) {
-    std::printf("the two copies' trajectories differ: a variant changed a result\n");
+    std::printf("the copies' trajectories differ: a variant changed a result\n");
     return 1;
   }
   return 0;
 }
+
+int check_same_trajectory(const Simulation (&sims)[2]) { return check_same_trajectory(sims[0], sims[1]); }
 
 // A cache line's round trip between the two threads [ns]: the median of 20 rounds of 2000
 // exchanges (bench/line_round_trip.hpp).
@@ -157,9 +161,13 @@ double line_round_trip_ns() {
   return rounds[rounds.size() / 2];
 }
 
-// The "scaling" rounds (top of the file). Every copy steps 3 turns a round, so both stay on
-// the same trajectory.
-int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Variant& one, const Variant& two) {
+// The "scaling" rounds (top of the file). The one-thread copies (`sims`) and the two-thread
+// ones (`teams`) are separate, so that neither changes its thread count: a run keeps its
+// count, and each change assigns the threads' monomers again (O(N + pairs), 15 us at N =
+// 4096), which a run never pays. Every copy steps 2 turns a round (the two-thread copies
+// two turns of "pairs", timed as one on average), so all four stay on the same trajectory.
+int report_scaling(Simulation (&sims)[2], Simulation (&teams)[2], int n, int rounds, int steps, const Variant& one,
+                   const Variant& two) {
   const double round_trip_before = line_round_trip_ns();
   std::vector<double> threads_ratio, machine_ratio, share;
   double total_one = 0.0, total_two = 0.0, total_both = 0.0;
@@ -167,9 +175,9 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
     // The order within a round turns over every round, so that no kind always follows another.
     double t_one = 0.0, t_two = 0.0, t_both = 0.0;
     auto singles = [&] { for (int c = 0; c < 2; ++c) t_one += seconds_for(sims[c], steps, one); };
-    auto pairs = [&] { for (int c = 0; c < 2; ++c) t_two += seconds_for(sims[c], steps, two); };
-    if (r % 2 == 0) { singles(); pairs(); t_both = seconds_for_both_alone(sims, steps, one); }
-    else { t_both = seconds_for_both_alone(sims, steps, one); pairs(); singles(); }
+    auto pairs = [&] { for (int c = 0; c < 2; ++c) t_two += 0.5 * seconds_for(teams[c], steps, two); };
+    if (r % 2 == 0) { singles(); pairs(); t_both = seconds_for_both_alone(sims, steps, one); pairs(); }
+    else { pairs(); t_both = seconds_for_both_alone(sims, steps, one); pairs(); singles(); }
     total_one += t_one;
     total_two += t_two;
     total_both += t_both;
@@ -189,7 +197,7 @@ int report_scaling(Simulation (&sims)[2], int n, int rounds, int steps, const Va
               quantile(share, 0.25), quantile(share, 0.75));
   std::printf("a cache line between the two threads and back: %.0f ns before, %.0f ns after\n", round_trip_before,
               line_round_trip_ns());
-  return check_same_trajectory(sims);
+  return check_same_trajectory(sims) | check_same_trajectory(teams) | check_same_trajectory(sims[0], teams[0]);
 }
 
 int report_timeline(Simulation& sim, int n, int turns, int steps, const Variant& one, const Variant& two) {
@@ -237,7 +245,7 @@ int report_timeline(Simulation& sim, int n, int turns, int steps, const Variant&
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|timeline|balance|region|halo|ahead|mirror|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
+    std::fprintf(stderr, "usage: dustagg_ab N none|threads|scaling|timeline|balance|region|halo|ahead|mirror|stream|batch|prefetch [TURNS=400] [STEPS_PER_TURN=20]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]);
@@ -272,11 +280,15 @@ int main(int argc, char** argv) {
     a.threads = b.threads = 2;
     a.mirrors = false;
     b.mirrors = true;
+  } else if (variant == "stream") {
+    a.threads = b.threads = 2;
+    a.streaming = false;
+    b.streaming = true;
   } else if (variant == "prefetch") {
     a.prefetch_from = std::numeric_limits<std::size_t>::max();
     b.prefetch_from = 0;
   } else if (variant != "none") {
-    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, timeline, balance, region, halo, ahead, mirror, batch, prefetch)\n", variant.c_str());
+    std::fprintf(stderr, "dustagg_ab: unknown variant '%s' (allowed: none, threads, scaling, timeline, balance, region, halo, ahead, mirror, stream, batch, prefetch)\n", variant.c_str());
     return 2;
   }
   SimulationSettings s = bench::aggregate_settings();
@@ -288,7 +300,10 @@ int main(int argc, char** argv) {
   Simulation sims[2] = {load(n, s), load(n, s)};
   for (int c = 0; c < 2; ++c) seconds_for(sims[c], 200, a);  // past the first snap-in transient
 
-  if (scaling) return report_scaling(sims, n, turns, steps, a, b);
+  if (scaling) {
+    Simulation teams[2] = {sims[0], sims[1]};  // the two-thread copies, at the same state
+    return report_scaling(sims, teams, n, turns, steps, a, b);
+  }
   if (timeline) return report_timeline(sims[0], n, turns, steps, a, b);
 
   const bool two_threads = a.threads == 2 || b.threads == 2;
