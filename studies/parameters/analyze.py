@@ -7,7 +7,12 @@ scales as gamma/r0 and does not depend on xi_crit, k_n or N).
 
 Writes DIR/parameters.csv: per sweep, value and phi_init, the seeds, mean and sd of P_max, the law and
 the ratio, and the mean ratio to the fiducial value's P_max paired by seed and phi_init (the
-same BCCA);
+same BCCA); and DIR/n_peaks.csv: for Fig. 4's N at phi_init = 0.1 (this study's N = 1024,
+4096 and 65536, and the N = 16384 runs of studies/fig05_phi_init and studies/fig03_fiducial),
+the peak of each stress curve three ways (the largest window, which is P_max; the largest of
+the windows' moving mean over +-0.5% of strain; the vertex of a parabola fitted to the windows
+within +-4% of strain of that), the windows' scatter about the moving mean near the peak, and
+each way's power of N;
 DIR defaults to this folder. --png draws the ratios and the stress curves of seed 1."""
 import glob
 import json
@@ -72,6 +77,71 @@ def analyze(root):
     return rows
 
 
+# The N series at phi_init = 0.1 for n_peaks.csv: (label, N, folders of finished runs).
+N_SERIES = [
+    ("parameters/n", 1024, "n", "p0_s*"),
+    ("parameters/n", 4096, "n", "p1_s*"),
+    ("fig05_phi_init", 16384, os.path.join("..", "fig05_phi_init"), "p3_s*"),
+    ("fig03_fiducial/n16384", 16384, os.path.join("..", "fig03_fiducial", "n16384"), "p0_s*"),
+    ("parameters/n_large", 65536, "n_large", "p0_s*"),
+]
+SMOOTH_STRAIN = 0.005  # the moving mean's half-width
+FIT_STRAIN = 0.04      # the parabola's half-width
+
+
+def peaks(run):
+    """(largest window, largest moving mean, the parabola's vertex, the scatter about the moving
+    mean within +-2.5% of strain of its maximum, relative to that maximum) of one stress curve."""
+    import numpy as np
+
+    eps = np.asarray(run.strain(), float)
+    p = np.asarray(run.stress["tensile_stress_x_Pa"], float)
+    # The moving mean over the windows within +-SMOOTH_STRAIN (the windows are even in strain),
+    # where the whole span lies inside the curve.
+    half = max(1, int(round(SMOOTH_STRAIN / np.median(np.diff(eps)))))
+    kernel = np.ones(2 * half + 1) / (2 * half + 1)
+    mean = np.full_like(p, np.nan)
+    mean[half:len(p) - half] = np.convolve(p, kernel, mode="valid")
+    i = int(np.nanargmax(mean))
+    near = np.abs(eps - eps[i]) <= 0.025
+    scatter = float(np.nanstd((p - mean)[near]) / mean[i])
+    fit = np.abs(eps - eps[i]) <= FIT_STRAIN
+    c = np.polyfit(eps[fit], p[fit], 2)
+    top = -c[1] / (2 * c[0]) if c[0] < 0 else eps[i]
+    top = min(max(top, eps[fit].min()), eps[fit].max())
+    return float(p.max()), float(mean[i]), float(np.polyval(c, top)), scatter
+
+
+def n_peaks(root):
+    import numpy as np
+
+    rows, by_n = [], {}
+    for label, n, folder, pattern in N_SERIES:
+        runs = [dustagg.read_run(os.path.dirname(f))
+                for f in sorted(glob.glob(os.path.join(root, folder, "runs", pattern, "summary.json")))]
+        runs = [r for r in runs if r.summary["N"] == n and math.isclose(r.phi_init, 0.1, rel_tol=1e-6)]
+        if not runs:
+            continue
+        got = np.array([peaks(r) for r in runs])
+        by_n.setdefault(n, []).append(got)
+        sd = lambda a: round(float(np.std(a, ddof=1)), 1) if len(a) > 1 else ""
+        rows.append({"runs_of": label, "N": n, "seeds": len(runs),
+                     "largest_window_Pa": round(float(got[:, 0].mean()), 1), "largest_window_sd_Pa": sd(got[:, 0]),
+                     "moving_mean_peak_Pa": round(float(got[:, 1].mean()), 1), "moving_mean_peak_sd_Pa": sd(got[:, 1]),
+                     "parabola_peak_Pa": round(float(got[:, 2].mean()), 1), "parabola_peak_sd_Pa": sd(got[:, 2]),
+                     "scatter_over_peak": round(float(got[:, 3].mean()), 4)})
+    # Each way's power of N: a least-squares line of ln(mean over every run at that N) on ln N.
+    ns = sorted(by_n)
+    if len(ns) > 1:
+        means = np.array([np.vstack(by_n[n]).mean(axis=0) for n in ns])
+        slope = {k: round(float(np.polyfit(np.log(ns), np.log(means[:, k]), 1)[0]), 3) for k in range(4)}
+        rows.append({"runs_of": "power of N over all of them", "N": f"{ns[0]}-{ns[-1]}", "seeds": sum(len(np.vstack(by_n[n])) for n in ns),
+                     "largest_window_Pa": slope[0], "largest_window_sd_Pa": "", "moving_mean_peak_Pa": slope[1],
+                     "moving_mean_peak_sd_Pa": "", "parabola_peak_Pa": slope[2], "parabola_peak_sd_Pa": "",
+                     "scatter_over_peak": slope[3]})
+    return rows
+
+
 def plot(root, rows, png):
     import matplotlib
     matplotlib.use("Agg")
@@ -114,6 +184,12 @@ def main():
     if not rows:
         raise SystemExit("no finished runs kept yet: bash studies/parameters/run.sh")
     dustagg.write_csv(os.path.join(args.out, "parameters.csv"), rows)
+    peak_rows = n_peaks(HERE)
+    if peak_rows:
+        dustagg.write_csv(os.path.join(args.out, "n_peaks.csv"), peak_rows)
+        for r in peak_rows:
+            print(f"{r['runs_of']:>28s} N {r['N']}: largest window {r['largest_window_Pa']}, moving mean {r['moving_mean_peak_Pa']}, "
+                  f"parabola {r['parabola_peak_Pa']}, scatter {r['scatter_over_peak']}")
     for r in rows:
         print(f"{r['sweep']:>9s} {r['value']:<8g} phi_init {r['phi_init']:<4g} n {r['n']}  P_max/law {r['ratio_to_law']:.2f}  "
               f"paired ratio to the fiducial {r['ratio_to_fiducial_paired']}")
