@@ -14,5 +14,6 @@ python3-numpy and python3-matplotlib; run with /usr/bin/python3).
 from . import laws
 from .engine import generate, pair_constants, resolve_config, run
 from .io import Run, State, Sweep, analysis_arguments, read_extxyz, read_run, read_state, read_sweep, read_table, read_trajectory, write_csv
+from .stress_peaks import StressPeaks, stress_peaks
 
-__all__ = ["analysis_arguments", "laws", "generate", "pair_constants", "resolve_config", "run", "Run", "State", "Sweep", "read_extxyz", "read_run", "read_state", "read_sweep", "read_table", "read_trajectory", "write_csv"]
+__all__ = ["analysis_arguments", "laws", "generate", "pair_constants", "resolve_config", "run", "Run", "State", "Sweep", "read_extxyz", "read_run", "read_state", "read_sweep", "read_table", "read_trajectory", "stress_peaks", "StressPeaks", "write_csv"]

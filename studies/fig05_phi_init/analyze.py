@@ -4,7 +4,8 @@ P_max = C F_c/r0^2 phi_init^beta over the points whose every stretch reached its
 
     /usr/bin/python3 studies/fig05_phi_init/analyze.py [--out DIR] [--png FILE]
 
-Writes DIR/fig05_runs.csv (one row per run: seed, phi_init, P_max, where the maximum came,
+Writes DIR/fig05_runs.csv (one row per run: seed, phi_init, P_max, the peak of the windows'
+moving mean over +-0.5% of strain (dustagg.stress_peaks), where the maximum came,
 whether the stretch stopped with its stress still at its maximum), DIR/fig05.csv (per
 phi_init: seeds, mean, sd, ratio to the paper's law) and DIR/fig05_fit.json (beta and C over
 the true maxima, per seed and over the point means; the fit over every point beside it);
@@ -46,6 +47,7 @@ def run_rows(path):
         phi = run.phi_init
         rows.append({"run": os.path.basename(run.path), "seed": seed, "phi_init": round(phi, 6),
                      "P_max_Pa": round(run.tensile_strength, 2),
+                     "moving_mean_peak_Pa": round(dustagg.stress_peaks(run).moving_mean_peak_Pa, 2),
                      "phi_at_max_over_phi_init": round(run.summary["phi_at_max"] / phi, 4),
                      "phi_final_over_phi_init": round(run.summary["stretch"]["phi_final"] / phi, 4),
                      "maximum_at_stop": maximum_at_stop(run),
@@ -83,6 +85,11 @@ def fits(runs, points):
            "true_maxima": {**fit([p["phi_init"] for p in true_points], [p["P_max_mean_Pa"] for p in true_points]),
                            "seeds": sorted({r["seed"] for r in runs})},
            "every_point": fit([p["phi_init"] for p in points], [p["P_max_mean_Pa"] for p in points]),
+           # The same maxima read from the windows' moving mean over +-0.5% of strain
+           # (dustagg.stress_peaks), which does not ride on the windows' scatter.
+           "true_maxima_moving_mean": fit([p["phi_init"] for p in true_points],
+                                          [statistics.mean(r["moving_mean_peak_Pa"] for r in runs if r["phi_init"] == p["phi_init"])
+                                           for p in true_points]),
            "per_seed": {}}
     phis = [p["phi_init"] for p in true_points]
     for seed in sorted({r["seed"] for r in runs}):

@@ -85,31 +85,6 @@ N_SERIES = [
     ("fig03_fiducial/n16384", 16384, os.path.join("..", "fig03_fiducial", "n16384"), "p0_s*"),
     ("parameters/n_large", 65536, "n_large", "p0_s*"),
 ]
-SMOOTH_STRAIN = 0.005  # the moving mean's half-width
-FIT_STRAIN = 0.04      # the parabola's half-width
-
-
-def peaks(run):
-    """(largest window, largest moving mean, the parabola's vertex, the scatter about the moving
-    mean within +-2.5% of strain of its maximum, relative to that maximum) of one stress curve."""
-    import numpy as np
-
-    eps = np.asarray(run.strain(), float)
-    p = np.asarray(run.stress["tensile_stress_x_Pa"], float)
-    # The moving mean over the windows within +-SMOOTH_STRAIN (the windows are even in strain),
-    # where the whole span lies inside the curve.
-    half = max(1, int(round(SMOOTH_STRAIN / np.median(np.diff(eps)))))
-    kernel = np.ones(2 * half + 1) / (2 * half + 1)
-    mean = np.full_like(p, np.nan)
-    mean[half:len(p) - half] = np.convolve(p, kernel, mode="valid")
-    i = int(np.nanargmax(mean))
-    near = np.abs(eps - eps[i]) <= 0.025
-    scatter = float(np.nanstd((p - mean)[near]) / mean[i])
-    fit = np.abs(eps - eps[i]) <= FIT_STRAIN
-    c = np.polyfit(eps[fit], p[fit], 2)
-    top = -c[1] / (2 * c[0]) if c[0] < 0 else eps[i]
-    top = min(max(top, eps[fit].min()), eps[fit].max())
-    return float(p.max()), float(mean[i]), float(np.polyval(c, top)), scatter
 
 
 def n_peaks(root):
@@ -122,7 +97,8 @@ def n_peaks(root):
         runs = [r for r in runs if r.summary["N"] == n and math.isclose(r.phi_init, 0.1, rel_tol=1e-6)]
         if not runs:
             continue
-        got = np.array([peaks(r) for r in runs])
+        got = np.array([[q.largest_window_Pa, q.moving_mean_peak_Pa, q.parabola_peak_Pa, q.scatter_over_peak]
+                        for q in map(dustagg.stress_peaks, runs)])
         by_n.setdefault(n, []).append(got)
         sd = lambda a: round(float(np.std(a, ddof=1)), 1) if len(a) > 1 else ""
         rows.append({"runs_of": label, "N": n, "seeds": len(runs),
