@@ -67,12 +67,14 @@ TEST(RunFolder, AKilledRunResumesFromAnotherDirectoryWithOtherSpellingsOfItsPath
   // The summary counts the neighbour builds of the whole run, not of its last process.
   const auto ref = nlohmann::json::parse(slurp(d / "ref" / "summary.json"));
   const auto resumed = nlohmann::json::parse(slurp(d / "pth" / "summary.json"));
-  // (Each of the three processes builds its list when it starts, so the whole run builds it
-  // up to two more times than the uninterrupted one; when a list is rebuilt changes no result.)
+  // (Each of the three processes builds its list when it starts, with the first skin again
+  // (EngineTuning::adaptive_skin), so the whole run builds it a few times more or less than
+  // the uninterrupted one; when a list is rebuilt changes no result.)
   const int total = resumed["neighbor_rebuilds"].get<int>(), last = resumed["timing"]["neighbor_rebuilds"].get<int>();
-  EXPECT_GE(total, ref["neighbor_rebuilds"].get<int>());
-  EXPECT_LE(total, ref["neighbor_rebuilds"].get<int>() + 4);
+  const int uninterrupted = ref["neighbor_rebuilds"].get<int>();
+  EXPECT_NEAR(total, uninterrupted, 4 + uninterrupted / 10);
   EXPECT_LT(last, total);
+  EXPECT_GT(last, 0);
   // The input is named by its content: the resolved config records its checksum.
   EXPECT_NE(slurp(d / "pth" / "config.toml").find("checksum = \"fnv1a64:"), std::string::npos);
 }

@@ -99,6 +99,51 @@ TEST(State, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
+// The neighbour skin changes when the list is rebuilt, never a result: fixed skins of 0.05
+// and 0.3 radii and the adaptive one (EngineTuning::adaptive_skin) give the same bits. The
+// adaptive skin grows where the list runs out within a few steps (monomers jostled at up to
+// 20 m/s, the box compressed at 40 m/s along each axis) and shrinks towards half the first one where it lasts (monomers at rest, the box stretched
+// at 0.2 m/s).
+TEST(State, TheSkinChangesNoResultAndFollowsHowLongTheListLasts) {
+  auto run = [](double skin, bool adaptive, Vec3 rate, int steps, double speed_factor = 1.0) {
+    Simulation c = fixtures::stretched_cluster(700, 21);
+    SimulationSettings st = c.settings();
+    st.tuning.skin_over_radius = skin;
+    st.tuning.adaptive_skin = adaptive;
+    Particles p = c.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.v[i] = p.v[i] * speed_factor;
+      p.omega[i] = p.omega[i] * speed_factor;
+    }
+    Simulation sim(p, c.box(), st);
+    sim.set_length_rate(rate);
+    sim.run(steps);
+    return sim;
+  };
+  const Vec3 stretch{0.4, 0.0, -0.2};
+  const Simulation fixed = run(0.1, false, stretch, 600);
+  const Simulation tight = run(0.05, false, stretch, 600);
+  const Simulation wide = run(0.3, false, stretch, 600);
+  const Simulation adaptive = run(0.1, true, stretch, 600);
+  EXPECT_GT(tight.neighbor_list().build_count(), wide.neighbor_list().build_count());
+  for (const Simulation* s : {&tight, &wide, &adaptive}) {
+    expect_identical(fixed.capture(), s->capture());
+    EXPECT_TRUE(same_bits(fixed.elastic_energy(), s->elastic_energy()));
+    for (int c = 0; c < 6; ++c) EXPECT_TRUE(same_bits(fixed.pair_virial()[c], s->pair_virial()[c])) << c;
+  }
+  const double r = fixed.particles().radius[0];
+  EXPECT_DOUBLE_EQ(fixed.neighbor_list().skin(), 0.1 * r);
+  const Simulation fast = run(0.1, true, {-40.0, -40.0, -40.0}, 400, 10.0);
+  expect_identical(run(0.1, false, {-40.0, -40.0, -40.0}, 400, 10.0).capture(), fast.capture());
+  ASSERT_GT(fast.neighbor_list().build_count(), 10u);
+  EXPECT_GT(fast.neighbor_list().skin(), 0.25 * r);
+  EXPECT_LE(fast.neighbor_list().skin(), 0.4 * r * (1.0 + 1e-12));
+  const Simulation resting = run(0.1, true, {0.2, 0.0, 0.0}, 3000, 0.0);
+  ASSERT_GT(resting.neighbor_list().build_count(), 5u);
+  EXPECT_LT(resting.neighbor_list().skin(), 0.1 * r);
+  EXPECT_GE(resting.neighbor_list().skin(), 0.05 * r * (1.0 - 1e-12));
+}
+
 // A step whose displacements the step before bounds within the skin runs each thread's pass
 // right after its own drift, the halo entries written ahead of the drift; the stress read
 // every step (as a stretch reads it), the box's faces moving and monomers crossing them. The same bits as one thread

@@ -132,6 +132,7 @@ void Simulation::setup_species_and_neighbors() {
   double max_delta_c = 0.0;
   for (const PairConstants& pc : pair_table_) max_delta_c = std::max(max_delta_c, pc.delta_c);
   if (pair_ranges) max_cut = std::max(max_cut, 2.0 * r_max + max_delta_c);
+  max_radius_ = r_max;
   neighbors_ = VerletList(max_cut, settings_.tuning.skin_over_radius * r_max);
   if (pair_ranges) neighbors_.set_reach(p_.radius, max_delta_c);
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
@@ -161,10 +162,26 @@ void Simulation::set_damping_kn(double k_n) {
   for (std::size_t t = 0; t < pair_table_.size(); ++t) damping_table_[t] = physics::damping_coefficient(pair_table_[t], k_n);
 }
 
+// The skin of the coming build (EngineTuning::adaptive_skin): halfway, in ratio, from the
+// last skin towards the one that balances a build against the pairs apart it adds.
+void Simulation::adapt_skin() {
+  const double base = settings_.tuning.skin_over_radius * max_radius_;
+  const std::uint64_t lasted = step_ - last_build_step_;
+  const bool measured = neighbors_.build_count() > 0 && lasted > 0;
+  last_build_step_ = step_;
+  if (!settings_.tuning.adaptive_skin || !measured) return;
+  constexpr double kBuildOverPairsApart = 14.0;  // K: a build's steps over a unit of skin's share of a step
+  const double s = neighbors_.skin() / max_radius_;
+  const double target = std::sqrt(kBuildOverPairsApart * s / static_cast<double>(lasted));
+  const double next = std::clamp(std::sqrt(s * target) * max_radius_, 0.5 * base, 4.0 * base);
+  neighbors_.set_skin_for_next_build(next);
+}
+
 void Simulation::rebuild_neighbors() {
   // The table of before the build stays as the source of the carry-over (and its memory is
   // reused by the next build's table, as the list reuses its own).
   std::swap(contacts_, previous_contacts_);
+  adapt_skin();
   neighbors_.build(p_.x, box_, thread_count());
   const auto& pairs = neighbors_.pairs();
   const auto& old_pairs = neighbors_.previous_pairs();

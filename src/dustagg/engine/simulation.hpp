@@ -193,6 +193,9 @@ class Simulation {
   mutable std::uint64_t stress_read_at_step_ = UINT64_MAX;
   void setup_species_and_neighbors();
   void rebuild_neighbors();
+  void adapt_skin();
+  double max_radius_ = 0.0;             // the largest monomer's radius: the skin's unit
+  std::uint64_t last_build_step_ = 0;  // the step of the neighbour list's last build
   // 1/m, 1/I and the solid volume, from the particle arrays (at setup and in refresh()).
   void update_per_particle_constants();
   // Forces, torques, energies and the virial at the current positions; with kick_dt != 0,

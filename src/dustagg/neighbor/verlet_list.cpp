@@ -11,7 +11,7 @@
 
 namespace dustagg {
 
-VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin_(skin_m) {
+VerletList::VerletList(double cutoff_m, double skin_m) : cutoff_(cutoff_m), skin_(skin_m), next_skin_(skin_m) {
   if (!(cutoff_m > 0.0) || !(skin_m > 0.0))
     throw std::invalid_argument("neighbour cutoff and skin must be positive");
 }
@@ -29,7 +29,13 @@ void VerletList::set_reach(std::vector<double> reach_m, double margin_m) {
     throw std::invalid_argument("neighbour reach: two of the largest radii and the margin exceed the cutoff");
 }
 
+void VerletList::set_skin_for_next_build(double skin_m) {
+  if (!(skin_m > 0.0)) throw std::invalid_argument("neighbour skin must be positive");
+  next_skin_ = skin_m;
+}
+
 void VerletList::build(const std::vector<Vec3>& x, const PeriodicBox& box, int threads, ThreadTeam* team) {
+  skin_ = next_skin_;
   const double range = cutoff_ + skin_;
   const double range2 = range * range;
   const Vec3& L = box.length();

@@ -57,11 +57,13 @@ class VerletList {
   // over from.
   const std::vector<NeighborPair>& previous_pairs() const { return previous_pairs_; }
   double cutoff() const { return cutoff_; }
-  double skin() const { return skin_; }
+  double skin() const { return skin_; }  // the skin of the list as built
+  // The skin of the next build on (the validity test keeps the built list's own until then).
+  void set_skin_for_next_build(double skin_m);
   std::uint64_t build_count() const { return builds_; }
 
  private:
-  double cutoff_ = 0.0, skin_ = 0.0;
+  double cutoff_ = 0.0, skin_ = 0.0, next_skin_ = 0.0;
   std::vector<NeighborPair> pairs_, previous_pairs_;
   std::vector<Vec3> x_at_build_;
   Vec3 length_at_build_;

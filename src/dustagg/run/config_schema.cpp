@@ -90,7 +90,7 @@ const std::vector<ConfigKey> kSchema = joined({{
     {"integrator", "damping_kn", T::Number, "0.01", 0, 10, false, "", "",
      "normal damping k_n: the dashpot -k_n (m0/t_c) v_n on every contact"},
     {"integrator", "skin_r0", T::Number, "0.1", 0, 1.0, true, "r0", "",
-     "neighbour-list skin (changes the speed, never a result)"},
+     "neighbour-list skin of the first build; later builds follow how long a list lasts, within half to four times it (changes the speed, never a result)"},
     {"integrator", "max_energy_drift", T::Number, "0.05", 0, 1.0, false, "", "",
      "stop when kinetic + elastic + dissipated - boundary work drifts by more than this fraction of the "
      "energy scale (0: never)"},
