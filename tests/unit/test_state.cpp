@@ -221,11 +221,11 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
     slots.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from, true,
                                      true, true, true, true, false);
     slots.run(400);
-    // The halo written with ordinary stores rather than streaming ones.
-    Simulation cached = make(true);
-    cached.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from, true,
-                                      true, true, true, true, true, false);
-    cached.run(400);
+    // The halo written with streaming stores rather than ordinary ones.
+    Simulation streamed = make(true);
+    streamed.set_result_neutral_options(EngineTuning{}.batch_contact_pass, EngineTuning{}.prefetch_second_monomers_from, true,
+                                        true, true, true, true, true, true);
+    streamed.run(400);
     EXPECT_GT(balanced.mirrored_pairs(), 0u) << threads;
     EXPECT_EQ(balanced.timings().shared_gather_s, 0.0) << threads;  // nothing left to gather
     EXPECT_EQ(slots.mirrored_pairs(), 0u) << threads;
@@ -238,7 +238,7 @@ TEST(State, ResultsDoNotDependOnHowTheThreadsSplitThePairs) {
     EXPECT_FALSE(balanced.thread_shares().empty()) << "the balancer never moved the split on " << threads << " threads";
     ASSERT_EQ(recovering.thread_shares().size(), static_cast<std::size_t>(threads));
     EXPECT_GT(recovering.thread_shares()[0], 0.1) << threads;
-    for (const Simulation* s : {&many, &balanced, &separate, &in_place, &slots, &cached}) {
+    for (const Simulation* s : {&many, &balanced, &separate, &in_place, &slots, &streamed}) {
       expect_identical(one.capture(), s->capture());
       EXPECT_TRUE(same_bits(one.elastic_energy(), s->elastic_energy())) << threads;
       EXPECT_TRUE(same_bits(one.stress()[0], s->stress()[0])) << threads;

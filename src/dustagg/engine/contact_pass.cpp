@@ -879,6 +879,12 @@ void Simulation::end_pass(const PassPlan& plan, double timed_from, double t_gath
   }
 }
 
+void Simulation::prefetch_halo_of(int t) const {
+  const char* first = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t)]);
+  const char* last = reinterpret_cast<const char*>(halo_.data() + shared_of_thread_[static_cast<std::size_t>(t) + 1]);
+  for (const char* a = first; a < last; a += 64) __builtin_prefetch(a, 1, 3);
+}
+
 namespace {
 
 // Nine doubles (a halo entry) written past the caches. A halo entry's lines were read by

@@ -410,6 +410,10 @@ void Simulation::step() {
     const std::int64_t i_last = std::min<std::int64_t>(static_cast<std::int64_t>(b_last * kParticleBlock), n);
     // The kicks and the drift of this thread's monomers in one vectorised loop, which also
     // marks the few that crossed a face or moved by over half a box since the list's build.
+    // With ordinary stores, this thread's halo lines, which another core read in the last
+    // pass: asked for now, to write, so that their round trip overlaps the fill's set-up.
+    if (one_region && plan.use_halo && nt == plan.threads && !settings_.tuning.halo_streaming_stores)
+      prefetch_halo_of(static_cast<int>(t));
     const bool ahead = without_barrier && nt == plan.threads;  // the same for every thread of the team
     if (ahead && plan.after_own_drift) drift_began_s_[static_cast<std::size_t>(t)].s = omp_get_wtime();
     if (ahead && plan.use_halo) {

@@ -252,6 +252,7 @@ class Simulation {
   // remap, in the same operations: the same bits), written before that drift, so that the
   // other threads' passes need not wait for the whole of it.
   void fill_halo_ahead_of(int t, double half_dt, double dt);
+  void prefetch_halo_of(int t) const;  // asks for thread t's halo lines, to write, ahead of its fill (ordinary stores)
   // Phases 1 and 2 in a region (and first the halo, unless the caller filled it before a barrier).
   void pass_in_team(const PassPlan& plan, int member, int team, double& t_gather, bool halo_filled = false);
   void end_pass(const PassPlan& plan, double timed_from, double t_gather, double t_end);
