@@ -10,12 +10,12 @@ struct EngineTuning {
   double skin_over_radius = 0.1;     // neighbour skin in units of the largest radius (the first build's)
   // The skin follows how fast the list runs out: at each rebuild it moves halfway (in ratio)
   // towards sqrt(K s / I), s the last skin over the largest radius and I the steps the last
-  // list lasted, within [skin_over_radius / 2, 4 skin_over_radius]. That minimises a build's
-  // cost spread over its steps, K/I in units of a step, plus the list's pairs apart, which
-  // cost about 0.26 s of a step (N = 4096 on one core: a build 3.7 steps; each 0.1 of skin
-  // 2.6% more pass): K = 14. A fast compression then rebuilds less often and a resting or
-  // slowly stretched aggregate carries fewer pairs apart (docs/performance.md, "The skin").
-  // Off: the skin stays skin_over_radius.
+  // list lasted, within [skin_over_radius / 2, 4 skin_over_radius]. With a list lasting s/v
+  // steps, that skin minimises the cost per step of the builds, B v / s, plus that of the
+  // pairs apart a skin of s lists, c s: K = B/c = 14 (N = 4096 on one core: a build B = 3.7
+  // steps; each 0.1 of skin 2.6% more pass, c = 0.26). A fast compression then rebuilds less
+  // often and a resting or slowly stretched aggregate carries fewer pairs apart
+  // (docs/performance.md, "The skin"). Off: the skin stays skin_over_radius.
   bool adaptive_skin = true;
   // Evaluate bonded contacts with the plain composition of the contact-law functions instead
   // of the fused fast path (physics/contact_step.hpp); they agree to rounding. For tests.

@@ -411,7 +411,7 @@ void Simulation::step() {
     // The kicks and the drift of this thread's monomers in one vectorised loop, which also
     // marks the few that crossed a face or moved by over half a box since the list's build.
     // With ordinary stores, this thread's halo lines, which another core read in the last
-    // pass: asked for now, to write, so that their round trip overlaps the fill's set-up.
+    // pass: asked for now, to write, all at once, rather than each by its store in turn.
     if (one_region && plan.use_halo && nt == plan.threads && !settings_.tuning.halo_streaming_stores)
       prefetch_halo_of(static_cast<int>(t));
     const bool ahead = without_barrier && nt == plan.threads;  // the same for every thread of the team
