@@ -33,7 +33,7 @@ def stress_peaks(run, smooth_strain=SMOOTH_STRAIN, fit_strain=FIT_STRAIN):
     near = np.abs(eps - eps[i]) <= SCATTER_STRAIN
     fit = np.abs(eps - eps[i]) <= fit_strain
     c = np.polyfit(eps[fit], p[fit], 2)
-    top = -c[1] / (2 * c[0]) if c[0] < 0 else eps[i]  # a parabola that opens upwards: its middle
+    top = -c[1] / (2 * c[0]) if c[0] < 0 else eps[i]  # a parabola that opens upwards has no top: the moving mean's
     top = min(max(top, eps[fit].min()), eps[fit].max())
     return StressPeaks(float(p.max()), float(mean[i]), float(np.polyval(c, top)),
                        float(np.nanstd((p - mean)[near]) / mean[i]))
