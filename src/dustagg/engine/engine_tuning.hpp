@@ -69,9 +69,10 @@ struct EngineTuning {
   // On several threads, the halo entries are written with streaming stores, past the caches:
   // the other thread read their lines in the last pass, and an ordinary store must first take
   // each line back from its core, while the reader then takes them from memory
-  // (docs/performance.md, "The halo's fill"). Where the two cores sit on different dies that
-  // gains 1.013x (N = 4096) and 1.005x (16384); where they share one it loses 0.964x and
-  // 0.974x. Off (the default): ordinary stores, the lines asked for ahead of the fill.
+  // (docs/performance.md, "Where a two-thread step goes"). Where the two cores sit on
+  // different dies that gains 1.013x (N = 4096) and 1.005x (16384); where they share one it
+  // loses 0.964x and 0.974x. Off (the default): ordinary stores, the lines asked for ahead of
+  // the fill.
   bool halo_streaming_stores = false;
   // Where every monomer has the same mass, moment of inertia and radius, the drift takes them
   // from registers rather than from per-monomer arrays. Off: always the arrays. For tests.

@@ -281,7 +281,7 @@ namespace {
 // kUniform: every monomer has the 1/m, 1/I and radius of `same` (the usual single-size
 // aggregate), which the loop then takes from registers instead of three arrays: the same
 // values, so the same bits, for 24 bytes less to read per monomer (the loop is bound by
-// memory; 4-5% of a step, docs/performance.md).
+// memory; 1.07x at N = 4096 and 1.03x at 16384 on one thread, docs/performance.md).
 struct UniformMonomer {
   double inv_mass = 0.0, inv_inertia = 0.0, radius = 0.0;
 };
