@@ -6,7 +6,8 @@ P_max = C F_c/r0^2 phi_init^beta over the points whose every stretch reached its
 
 Writes DIR/fig05_runs.csv (one row per run: seed, phi_init, P_max, the peak of the windows'
 moving mean over +-0.5% of strain (dustagg.stress_peaks), where the maximum came,
-whether the stretch stopped with its stress still at its maximum), DIR/fig05.csv (per
+whether the stretch stopped with its stress still at its maximum, and P_max times the box's
+cross-section over F_c: the strands at the pull-off force that would carry it), DIR/fig05.csv (per
 phi_init: seeds, mean, sd, ratio to the paper's law) and DIR/fig05_fit.json (beta and C over
 the true maxima, per seed and over the point means; the fit over every point beside it);
 DIR defaults to this folder. A stretch that stopped with its maximum among its last
@@ -40,6 +41,14 @@ def maximum_at_stop(run):
     return windows - 1 - st["window_at_max"] < run.config["stretch"]["stop_windows_below"]
 
 
+def strands(run):
+    """P_max times the box's cross-section over F_c: how many strands, each at the pull-off force,
+    would carry the largest stress. The box is cubic at the stretch's start and only x grows,
+    so the cross-section is L0^2 with L0 = Lx phi/phi_init in any window."""
+    side_m = run.stress["Lx_m"][0] * run.stress["phi"][0] / run.phi_init
+    return run.tensile_strength * side_m**2 / laws.ICE.pull_off_force_N
+
+
 def run_rows(path):
     rows = []
     for run in dustagg.read_sweep(path).runs():
@@ -51,7 +60,8 @@ def run_rows(path):
                      "phi_at_max_over_phi_init": round(run.summary["phi_at_max"] / phi, 4),
                      "phi_final_over_phi_init": round(run.summary["stretch"]["phi_final"] / phi, 4),
                      "maximum_at_stop": maximum_at_stop(run),
-                     "stretch_steps": run.summary["stretch"]["steps"]})
+                     "stretch_steps": run.summary["stretch"]["steps"],
+                     "strands_at_F_c": round(strands(run), 2)})
     return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
 
 
