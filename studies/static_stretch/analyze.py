@@ -12,7 +12,10 @@ it (the fastest stretch that is static within the seed scatter; empty where the 
 seed). And DIR/dense_silicate.csv: the dense-silicate experiment (dense_silicate/run.sh), per
 compression (its faces' speed over v_break = sqrt(2 E_break/m0), the coordination and the
 pressure once settled at phi = 0.5) and per stretch of it (v_b over v_break, P_max and its
-ratio to the law). DIR defaults to this folder."""
+ratio to the law). And DIR/paper_v_b.csv: the paper's Fig. 4 (centre) as it was run, ice at r0 =
+0.1 um and phi_init = 0.1 stretched at v_b = 1, 10 and 100 cm/s (ice_r0.1_paper_v_b/), per v_b
+the seeds, mean and sd of P_max, the ratio to the law, and the mean and standard error of
+P_max over the same seed's at 10 cm/s. DIR defaults to this folder."""
 import csv
 import glob
 import gzip
@@ -121,6 +124,31 @@ def dense_silicate(root):
     return rows
 
 
+def paper_v_b(root, v_ref_m_s=0.1):
+    """Rows of paper_v_b.csv from the kept runs of ice_r0.1_paper_v_b/ (none if it has none)."""
+    runs = {}
+    for path in sorted(glob.glob(os.path.join(root, "ice_r0.1_paper_v_b", "runs", "*", "summary.json"))):
+        with open(path) as fh:
+            s = json.load(fh)
+        seed = int(os.path.basename(os.path.dirname(path)).rsplit("_s", 1)[1])
+        runs[(round(s["stretch"]["boundary_speed_m_s"], 6), seed)] = (s["tensile_strength_Pa"], s["phi_init"], s["stretch"]["steps"])
+    rows = []
+    for v in sorted({k[0] for k in runs}):
+        seeds = sorted(k[1] for k in runs if k[0] == v)
+        p = [runs[(v, sd)][0] for sd in seeds]
+        phi = runs[(v, seeds[0])][1]
+        law = laws.tensile_strength(laws.ICE, phi)
+        d = [runs[(v, sd)][0] / runs[(v_ref_m_s, sd)][0] for sd in seeds if (v_ref_m_s, sd) in runs]
+        rows.append({"v_b_m_s": v, "f": round(v / laws.ICE.sound_speed_m_s(phi), 5), "phi_init": round(phi, 4),
+                     "seeds": " ".join(map(str, seeds)), "n": len(p), "P_max_mean_Pa": round(statistics.mean(p), 1),
+                     "P_max_sd_Pa": round(statistics.stdev(p), 1) if len(p) > 1 else "",
+                     "ratio_to_law": round(statistics.mean(p) / law, 3),
+                     "over_10_cm_s_paired": round(statistics.mean(d), 3) if d else "",
+                     "over_10_cm_s_se": round(statistics.stdev(d) / math.sqrt(len(d)), 3) if len(d) > 1 else "",
+                     "stretch_steps_mean": int(round(statistics.mean(runs[(v, sd)][2] for sd in seeds)))})
+    return rows
+
+
 def plot(table, png):
     import matplotlib
     matplotlib.use("Agg")
@@ -146,6 +174,12 @@ def main():
     table, verdicts = analyze(HERE)
     dustagg.write_csv(os.path.join(args.out, "convergence.csv"), table)
     dustagg.write_csv(os.path.join(args.out, "converged.csv"), verdicts)
+    paper = paper_v_b(HERE)
+    if paper:
+        dustagg.write_csv(os.path.join(args.out, "paper_v_b.csv"), paper)
+        for r in paper:
+            print(f"ice_r0.1 phi_init 0.1 at v_b = {r['v_b_m_s']} m/s: P_max/law {r['ratio_to_law']}, over 10 cm/s "
+                  f"{r['over_10_cm_s_paired']} +- {r['over_10_cm_s_se']} ({r['n']} seeds)")
     dense = dense_silicate(HERE)
     if dense:
         dustagg.write_csv(os.path.join(args.out, "dense_silicate.csv"), dense)
