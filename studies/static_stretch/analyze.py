@@ -178,7 +178,7 @@ def main():
     if paper:
         dustagg.write_csv(os.path.join(args.out, "paper_v_b.csv"), paper)
         for r in paper:
-            print(f"ice_r0.1 phi_init 0.1 at v_b = {r['v_b_m_s']} m/s: P_max/law {r['ratio_to_law']}, over 10 cm/s "
+            print(f"ice_r0.1 phi_init {r['phi_init']} at v_b = {r['v_b_m_s']} m/s: P_max/law {r['ratio_to_law']}, over 10 cm/s "
                   f"{r['over_10_cm_s_paired']} +- {r['over_10_cm_s_se']} ({r['n']} seeds)")
     dense = dense_silicate(HERE)
     if dense:
