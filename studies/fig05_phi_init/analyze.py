@@ -5,7 +5,8 @@ P_max = C F_c/r0^2 phi_init^beta over the points whose every stretch reached its
     /usr/bin/python3 studies/fig05_phi_init/analyze.py [--out DIR] [--png FILE]
 
 Writes DIR/fig05_runs.csv (one row per run: seed, phi_init, P_max, the peak of the windows'
-moving mean over +-0.5% of strain (dustagg.stress_peaks), where the maximum came,
+moving mean over +-0.5% of strain (dustagg.stress_peaks), the largest mean over the strain
+of the paper's 10,000-step windows, where the maximum came,
 whether the stretch stopped with its stress still at its maximum, and P_max times the box's
 cross-section over F_c: the strands at the pull-off force that would carry it), DIR/fig05.csv (per
 phi_init: seeds, mean, sd, ratio to the paper's law) and DIR/fig05_fit.json (beta and C over
@@ -21,6 +22,7 @@ DIR/fig05_n16384_low.csv: phi_init 0.02 and 0.01 at N = 16384 stretched on past 
 those points added."""
 import glob
 import json
+import math
 import os
 import statistics
 import sys
@@ -49,6 +51,22 @@ def strands(run):
     return run.tensile_strength * side_m**2 / laws.ICE.pull_off_force_N
 
 
+# The box lengthening over one of the paper's stress windows: 10,000 steps of 1.9e-11 s with
+# each face at v_b = 0.1 m/s (L_x = L0 + 2 v_b t, its Eq. 10).
+PAPER_WINDOW_LENGTHENING_M = 10_000 * 1.9e-11 * 2 * 0.1
+
+
+def paper_window_maximum(run):
+    """The largest stress averaged over the strain of the paper's 10,000-step windows (its own
+    box, the same as this run's at the same N and phi_init): block means of this run's windows,
+    blocks starting at the stretch's first window."""
+    strain = PAPER_WINDOW_LENGTHENING_M / run.stress["Lx_m"][0]
+    k = max(1, round(strain / run.summary["stretch"]["window_strain"]))
+    p = run.stress["tensile_stress_x_Pa"]
+    n = len(p) // k
+    return max(statistics.mean(p[i * k:(i + 1) * k]) for i in range(n)) if n else max(p)
+
+
 def run_rows(path):
     rows = []
     for run in dustagg.read_sweep(path).runs():
@@ -57,6 +75,7 @@ def run_rows(path):
         rows.append({"run": os.path.basename(run.path), "seed": seed, "phi_init": round(phi, 6),
                      "P_max_Pa": round(run.tensile_strength, 2),
                      "moving_mean_peak_Pa": round(dustagg.stress_peaks(run).moving_mean_peak_Pa, 2),
+                     "paper_window_peak_Pa": round(paper_window_maximum(run), 2),
                      "phi_at_max_over_phi_init": round(run.summary["phi_at_max"] / phi, 4),
                      "phi_final_over_phi_init": round(run.summary["stretch"]["phi_final"] / phi, 4),
                      "maximum_at_stop": maximum_at_stop(run),
@@ -83,10 +102,16 @@ def point_rows(runs):
 
 
 def fit(phis, strengths):
+    """beta and C by least squares of ln P_max against ln phi_init; beside them C with beta held at
+    the paper's 1.8 (C is the law's value at phi_init = 1, far outside the points, so the free
+    fit's C moves with its beta; at a fixed beta it is the points' mean height over the law)."""
     P0, beta, s_lnP0, s_beta = laws.fit_power_law(phis, strengths)
     C = laws.prefactor_C(laws.ICE, P0)
+    ln_over_law = [math.log(p / laws.tensile_strength(laws.ICE, phi)) for phi, p in zip(phis, strengths)]
+    C_fixed = laws.PAPER_C * math.exp(statistics.mean(ln_over_law))
+    s_fixed = C_fixed * statistics.stdev(ln_over_law) / math.sqrt(len(phis)) if len(phis) > 1 else 0.0
     return {"beta": round(beta, 3), "beta_sigma": round(s_beta, 3), "C": round(C, 4), "C_sigma": round(C * s_lnP0, 4),
-            "phi_init": phis}
+            "C_at_paper_beta": round(C_fixed, 4), "C_at_paper_beta_sigma": round(s_fixed, 4), "phi_init": phis}
 
 
 def fits(runs, points):
@@ -100,6 +125,10 @@ def fits(runs, points):
            "true_maxima_moving_mean": fit([p["phi_init"] for p in true_points],
                                           [statistics.mean(r["moving_mean_peak_Pa"] for r in runs if r["phi_init"] == p["phi_init"])
                                            for p in true_points]),
+           # ... and over the strain of the paper's 10,000-step windows (0.34-0.74% at N = 16384)
+           "true_maxima_paper_windows": fit([p["phi_init"] for p in true_points],
+                                            [statistics.mean(r["paper_window_peak_Pa"] for r in runs if r["phi_init"] == p["phi_init"])
+                                             for p in true_points]),
            "per_seed": {}}
     phis = [p["phi_init"] for p in true_points]
     for seed in sorted({r["seed"] for r in runs}):
