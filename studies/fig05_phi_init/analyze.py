@@ -57,9 +57,9 @@ PAPER_WINDOW_LENGTHENING_M = 10_000 * 1.9e-11 * 2 * 0.1
 
 
 def paper_window_maximum(run):
-    """The largest stress averaged over the strain of the paper's 10,000-step windows (its own
-    box, the same as this run's at the same N and phi_init): block means of this run's windows,
-    blocks starting at the stretch's first window."""
+    """The largest stress averaged over the strain of 10,000 of the paper's steps in this run's
+    box (at N = 16384 the paper's own box): block means of this run's windows, the blocks
+    starting at the stretch's first window."""
     strain = PAPER_WINDOW_LENGTHENING_M / run.stress["Lx_m"][0]
     k = max(1, round(strain / run.summary["stretch"]["window_strain"]))
     p = run.stress["tensile_stress_x_Pa"]
