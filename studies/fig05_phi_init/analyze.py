@@ -8,7 +8,8 @@ Writes DIR/fig05_runs.csv (one row per run: seed, phi_init, P_max, the peak of t
 moving mean over +-0.5% of strain (dustagg.stress_peaks), the largest mean over the strain
 of the paper's 10,000-step windows, where the maximum came,
 whether the stretch stopped with its stress still at its maximum, and P_max times the box's
-cross-section over F_c: the strands at the pull-off force that would carry it), DIR/fig05.csv (per
+cross-section over F_c: the strands at the pull-off force that would carry it, and whether
+that is under MIN_STRANDS_LOADED, a stop before any load), DIR/fig05.csv (per
 phi_init: seeds, mean, sd, ratio to the paper's law) and DIR/fig05_fit.json (beta and C over
 the true maxima, per seed and over the point means; the fit over every point beside it);
 DIR defaults to this folder. A stretch that stopped with its maximum among its last
@@ -51,6 +52,12 @@ def strands(run):
     return run.tensile_strength * side_m**2 / laws.ICE.pull_off_force_N
 
 
+# A largest window below this share of one pull-off force across the box's section has loaded
+# no contact: the stress was still at its noise (0.2-0.7 Pa at phi_init 0.01) when the stop at
+# half the maximum took a fluctuation for a peak. Such a run measures no strength.
+MIN_STRANDS_LOADED = 0.05
+
+
 # The box lengthening over one of the paper's stress windows: 10,000 steps of 1.9e-11 s with
 # each face at v_b = 0.1 m/s (L_x = L0 + 2 v_b t, its Eq. 10).
 PAPER_WINDOW_LENGTHENING_M = 10_000 * 1.9e-11 * 2 * 0.1
@@ -80,7 +87,8 @@ def run_rows(path):
                      "phi_final_over_phi_init": round(run.summary["stretch"]["phi_final"] / phi, 4),
                      "maximum_at_stop": maximum_at_stop(run),
                      "stretch_steps": run.summary["stretch"]["steps"],
-                     "strands_at_F_c": round(strands(run), 2)})
+                     "strands_at_F_c": round(strands(run), 2),
+                     "stopped_unloaded": strands(run) < MIN_STRANDS_LOADED})
     return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
 
 
@@ -180,7 +188,7 @@ def low_phi_runs(folders, n, csv_path):
 def fit_with_low_point(points, low):
     """The fit over the maxima with, for each low phi_init, the mean of its runs that reached their
     maximum added (None if none did)."""
-    done = [r for r in low if not r["maximum_at_stop"]]
+    done = [r for r in low if not r["maximum_at_stop"] and not r["stopped_unloaded"]]
     if not done:
         return None
     true_points = [p for p in points if p["lower_bounds"] == 0]
@@ -210,12 +218,18 @@ def plot(png, runs, points, f, low, low16):
             ax.plot([r["phi_init"] for r in rs], [r["P_max_Pa"] for r in rs], marker, color="C1" if bound else "C0",
                     ms=5, alpha=0.7, ls="none", label=label)
     if low:
-        ax.plot([r["phi_init"] for r in low], [max(r["P_max_Pa"], 1e-3) for r in low], "s", mfc="none", color="C2",
+        ax.plot([r["phi_init"] for r in low if not r["stopped_unloaded"]],
+                [r["P_max_Pa"] for r in low if not r["stopped_unloaded"]], "s", mfc="none", color="C2",
                 ms=6, ls="none", label="N = 4096 (phi_init 0.01, 0.02)")
     if low16:
-        ax.plot([r["phi_init"] for r in low16], [r["P_max_Pa"] for r in low16], "D", color="C3", ms=6, ls="none",
-                label=f"N = 16384 at {', '.join(f'{phi:g}' for phi in sorted({r['phi_init'] for r in low16}))}, "
+        loaded = [r for r in low16 if not r["stopped_unloaded"]]
+        ax.plot([r["phi_init"] for r in loaded], [r["P_max_Pa"] for r in loaded], "D", color="C3", ms=6, ls="none",
+                label=f"N = 16384 at {', '.join(f'{phi:g}' for phi in sorted({r['phi_init'] for r in loaded}))}, "
                       "stretched on past 0.4 phi_init")
+    unloaded = [r for r in low + low16 if r["stopped_unloaded"]]
+    if unloaded:
+        ax.plot([r["phi_init"] for r in unloaded], [max(r["P_max_Pa"], 1e-3) for r in unloaded], "x", color="0.4", ms=6,
+                ls="none", label="stopped on a fluctuation before any load (no strength)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("phi_init")
