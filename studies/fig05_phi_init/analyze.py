@@ -79,6 +79,7 @@ def run_rows(path):
     for run in dustagg.read_sweep(path).runs():
         seed = int(os.path.basename(run.path).split("_s")[-1])
         phi = run.phi_init
+        n_strands = strands(run)
         rows.append({"run": os.path.basename(run.path), "seed": seed, "phi_init": round(phi, 6),
                      "P_max_Pa": round(run.tensile_strength, 2),
                      "moving_mean_peak_Pa": round(dustagg.stress_peaks(run).moving_mean_peak_Pa, 2),
@@ -87,8 +88,8 @@ def run_rows(path):
                      "phi_final_over_phi_init": round(run.summary["stretch"]["phi_final"] / phi, 4),
                      "maximum_at_stop": maximum_at_stop(run),
                      "stretch_steps": run.summary["stretch"]["steps"],
-                     "strands_at_F_c": round(strands(run), 2),
-                     "stopped_unloaded": strands(run) < MIN_STRANDS_LOADED})
+                     "strands_at_F_c": round(n_strands, 2),
+                     "stopped_unloaded": n_strands < MIN_STRANDS_LOADED})
     return sorted(rows, key=lambda r: (r["phi_init"], r["seed"]))
 
 
