@@ -18,6 +18,8 @@
 #include "dustagg/core/random.hpp"
 #include "dustagg/io/checkpoint.hpp"
 #include "dustagg/io/error.hpp"
+#include "dustagg/io/state_file.hpp"
+#include "dustagg/physics/material.hpp"
 #include "support/cli.hpp"
 #include "support/tiny_tensile.hpp"
 
@@ -303,5 +305,46 @@ TEST(Resume, ARunBegunBeforeTheSpeedCapsIsTheSameRunWhereTheyChangeNothing) {
   EXPECT_NE(run_killed_at(d, 0, true), 0);
   EXPECT_NE(slurp(d / "log.txt").find("[stretch] max_speed_over_v_break v_break = 0.27 m/s"), std::string::npos)
       << slurp(d / "log.txt");
+  EXPECT_NE(slurp(d / "log.txt").find("pass --overwrite"), std::string::npos);
+}
+
+// A run begun before [stretch] stop_stress_floor_Fc existed (no floor) is the same run where
+// its stretch's stop by the stress's fall came from a maximum above the floor; where the
+// maximum lay below it, the floor would have stretched on: another run, refused. (The tiny
+// run's stress is the noise of 32 monomers, 0.02 pull-off forces over its section, under the
+// default floor: the floors here are set from its maximum.)
+TEST(Resume, ARunBegunBeforeTheStressFloorIsTheSameRunWhereItsMaximumLiesAboveIt) {
+  using dustagg::fixtures::with_line;
+  const std::string base = with_line(dustagg::fixtures::kTinyTensile, "stop_stress_fraction = 0.0",
+                                     "stop_stress_fraction = 0.9\nstop_windows_below = 1");
+  auto with_floor = [&](double floor_Fc) {
+    return with_line(base, "stop_windows_below = 1", "stop_windows_below = 1\nstop_stress_floor_Fc = " + std::to_string(floor_Fc));
+  };
+  const fs::path d = fresh_dir("floor_added");
+  std::ofstream(d / "run.toml") << with_floor(0.0);
+  ASSERT_EQ(run_killed_at(d, 0, false), 0) << slurp(d / "log.txt");
+  const auto summary = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
+  ASSERT_EQ(summary["stretch"]["stop_reason"].get<std::string>(), "stress stayed below stop_stress_fraction * maximum");
+  // The maximum in pull-off forces over the section (the final state's y-z faces).
+  const dustagg::SimulationState final_state = dustagg::read_state_file((d / "out" / "final.state").string());
+  const double F_c = dustagg::physics::derive_pair_constants(dustagg::physics::ice_preset(), dustagg::physics::ice_preset()).F_c;
+  const double peak_Fc = summary["tensile_strength_Pa"].get<double>() * final_state.box_length.y * final_state.box_length.z / F_c;
+  ASSERT_GT(peak_Fc, 0.0);
+  // What a dustagg from before the floor wrote: the same resolved config without the key.
+  std::string old_config, line;
+  std::istringstream in(slurp(d / "out" / "config.toml"));
+  while (std::getline(in, line))
+    if (line.rfind("stop_stress_floor_Fc", 0) != 0) old_config += line + "\n";
+  ASSERT_NE(old_config, slurp(d / "out" / "config.toml"));
+  // A floor under its maximum: the run is complete.
+  std::ofstream(d / "out" / "config.toml", std::ios::trunc) << old_config;
+  std::ofstream(d / "run.toml", std::ios::trunc) << with_floor(0.5 * peak_Fc);
+  ASSERT_EQ(run_killed_at(d, 0, true), 0) << slurp(d / "log.txt");
+  EXPECT_NE(slurp(d / "log.txt").find("the run is complete"), std::string::npos) << slurp(d / "log.txt");
+  // A floor over it: another run.
+  std::ofstream(d / "out" / "config.toml", std::ios::trunc) << old_config;
+  std::ofstream(d / "run.toml", std::ios::trunc) << with_floor(2.0 * peak_Fc);
+  EXPECT_NE(run_killed_at(d, 0, true), 0);
+  EXPECT_NE(slurp(d / "log.txt").find("a maximum below stop_stress_floor_Fc"), std::string::npos) << slurp(d / "log.txt");
   EXPECT_NE(slurp(d / "log.txt").find("pass --overwrite"), std::string::npos);
 }

@@ -262,3 +262,44 @@ TEST(Stretch, StressKineticPartAddsInTheDocumentedLaneOrder) {
           << threads << " threads, component " << c;
   }
 }
+
+// Before any strand carries a load the stress is the contacts' noise: a small jostled cluster
+// in a large box, which spans nothing. Without a floor the stop by a fall from the maximum
+// takes the noise's largest window for a peak; the default floor (0.05 pull-off forces over
+// the box's section, far above that noise) lets the stretch go on and warns; a floor under the
+// noise's maximum changes nothing.
+TEST(Stretch, TheStopByAFallWaitsForAMaximumAboveTheFloor) {
+  auto stretch = [](double floor_Fc, std::vector<std::string>* warnings) {
+    Simulation sim = fixtures::jostled_cluster(8, 0.5, 0.0, 0.01);
+    StretchConfig cfg;
+    cfg.boundary_speed_m_s = 0.01;
+    cfg.average_steps = 4;
+    cfg.stop_stress_fraction = 0.5;
+    cfg.stop_windows_below = 2;
+    cfg.stop_stress_floor_Fc = floor_Fc;
+    cfg.max_steps = 3000;
+    return run_stretch(sim, cfg, [](const StretchWindow&) {}, [](double) {},
+                       [&](const std::string& w) { if (warnings) warnings->push_back(w); });
+  };
+  const StretchResult free = stretch(0.0, nullptr);
+  ASSERT_EQ(free.stop_reason, "stress stayed below stop_stress_fraction * maximum");
+  ASSERT_GT(free.tensile_strength_Pa, 0.0);
+  const Simulation probe = fixtures::jostled_cluster(8, 0.5, 0.0, 0.01);
+  const double Fc_per_section = probe.base_constants().F_c / (probe.box().length().y * probe.box().length().z);
+  const double peak_Fc = free.tensile_strength_Pa / Fc_per_section;
+  ASSERT_LT(peak_Fc, 0.05) << "the cluster's stress is noise, under the default floor";
+
+  const StretchResult under = stretch(0.5 * peak_Fc, nullptr);
+  EXPECT_EQ(under.stop_reason, free.stop_reason);
+  EXPECT_EQ(under.steps, free.steps);
+  EXPECT_EQ(under.tensile_strength_Pa, free.tensile_strength_Pa);
+  EXPECT_NEAR(under.stress_floor_Pa, 0.5 * peak_Fc * Fc_per_section, 1e-12 * under.stress_floor_Pa);
+
+  std::vector<std::string> warnings;
+  const StretchResult floored = stretch(StretchConfig{}.stop_stress_floor_Fc, &warnings);
+  EXPECT_EQ(floored.stop_reason, "max_steps");
+  EXPECT_GT(floored.steps, free.steps);
+  EXPECT_GE(floored.tensile_strength_Pa, free.tensile_strength_Pa);  // the same steps up to the old stop
+  EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(),
+                          [](const std::string& w) { return w.find("no strand of contacts carried a load") != std::string::npos; }));
+}

@@ -80,6 +80,8 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   const std::uint64_t window = pr.window_steps;
   sim.set_length_rate({2.0 * v_b, 0.0, 0.0});
   const double phi_stop = cfg.stop_phi_fraction * res.phi_init;
+  // The section is fixed: the y and z faces do not move.
+  const double floor_Pa = cfg.stop_stress_floor_Fc * sim.base_constants().F_c / (sim.box().length().y * sim.box().length().z);
   const bool extends = cfg.extend_phi_fraction > 0 && cfg.extend_phi_fraction < cfg.stop_phi_fraction;
   const double phi_extended_stop = extends ? cfg.extend_phi_fraction * res.phi_init : 0.0;
   // The progress shown, in strain (so in steps: the faces move at v_b), runs to
@@ -128,7 +130,7 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
           extending = true;
           if (on_extend) on_extend(phi_extended_stop);
         }
-        const bool low = cfg.stop_stress_fraction > 0 && pr.tracker.max_Pa > 0 &&
+        const bool low = cfg.stop_stress_fraction > 0 && pr.tracker.max_Pa > 0 && pr.tracker.max_Pa > floor_Pa &&
                          w.Px_Pa < cfg.stop_stress_fraction * pr.tracker.max_Pa;
         pr.windows_below = low ? pr.windows_below + 1 : 0;
         if (pr.windows_below >= cfg.stop_windows_below) res.stop_reason = "stress stayed below stop_stress_fraction * maximum";
@@ -153,6 +155,16 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   res.window_steps = window;
   res.window_strain = 2.0 * v_b * static_cast<double>(window) * sim.dt() / lx0;
   res.maximum_at_stop = maximum_at_stop(pr.tracker, cfg.stop_windows_below);
+  res.stress_floor_Pa = floor_Pa;
+  if (floor_Pa > 0 && pr.tracker.windows > 0 && pr.tracker.max_Pa <= floor_Pa && warn) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the stress never rose above %.3g Pa, stop_stress_floor_Fc = %.3g pull-off forces over the box's section: "
+                  "no strand of contacts carried a load, and the largest window (%.3g Pa) is the contacts' noise, not a "
+                  "tensile strength",
+                  floor_Pa, cfg.stop_stress_floor_Fc, pr.tracker.max_Pa);
+    warn(buf);
+  }
   if (res.maximum_at_stop && warn) {
     char where[96];
     std::snprintf(where, sizeof where, "window %llu of %llu, phi = %.3g phi_init",

@@ -34,6 +34,12 @@ struct StretchConfig {
   double stop_stress_fraction = 0.05;   // ... or once stop_windows_below windows in a row after the
                                         // maximum fall below this * P_max (0 disables this test)
   std::uint64_t stop_windows_below = 3;
+  // The fall counts only once P_max has exceeded this many pull-off forces F_c over the box's
+  // y-z section (F_c of identical monomers, physics/material.hpp). Before any strand carries a
+  // load the stress is the contacts' noise, and a fluctuation of it is no peak: at phi_init =
+  // 0.01 and N = 16384 the noise is 0.2-0.7 Pa, 0.005 F_c/(L_y L_z), and the weakest strand
+  // that held 1.1 (studies/fig05_phi_init). 0: from the first window.
+  double stop_stress_floor_Fc = 0.05;
   // If > 0: a stretch that reaches stop_phi_fraction phi_init with its maximum still among
   // its last stop_windows_below windows (a stress still rising, as for loose aggregates that
   // are still unfolding) goes on until the maximum lies that many windows back, or down to
@@ -98,6 +104,7 @@ struct StretchResult {
   double window_strain = 0.0;
   std::uint64_t window_steps = 0;  // the window used: average_steps, or from average_strain
   bool maximum_at_stop = false;    // see maximum_at_stop() below
+  double stress_floor_Pa = 0.0;    // stop_stress_floor_Fc F_c/(L_y L_z): the stop by a fall waits for a maximum above it
 };
 
 // Whether the maximum came so early (window 0 or 1) that the stress may have risen and fallen

@@ -389,6 +389,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& src, cons
     sc.stop_phi_fraction = st.number("stop_phi_fraction", sc.stop_phi_fraction);
     sc.stop_stress_fraction = st.number("stop_stress_fraction", sc.stop_stress_fraction);
     sc.stop_windows_below = st.integer("stop_windows_below", sc.stop_windows_below);
+    sc.stop_stress_floor_Fc = st.number("stop_stress_floor_Fc", sc.stop_stress_floor_Fc);
     // A stop_phi_fraction given is where the stretch stops, unless an extension is given too.
     if (st.has("stop_phi_fraction")) sc.extend_phi_fraction = 0.0;
     sc.extend_phi_fraction = st.number("extend_phi_fraction", sc.extend_phi_fraction);
@@ -514,7 +515,7 @@ std::string to_toml(const RunConfig& c) {
     if (c.stretch->average_strain > 0) o << "\naverage_strain = " << c.stretch->average_strain;
     else o << "\naverage_steps = " << c.stretch->average_steps;
     o << "\nstop_phi_fraction = " << c.stretch->stop_phi_fraction << "\nstop_stress_fraction = " << c.stretch->stop_stress_fraction
-      << "\nstop_windows_below = " << c.stretch->stop_windows_below
+      << "\nstop_windows_below = " << c.stretch->stop_windows_below << "\nstop_stress_floor_Fc = " << c.stretch->stop_stress_floor_Fc
       << "\nmax_steps = " << c.stretch->max_steps << "\nsnapshot_phi = [";
     for (std::size_t k = 0; k < c.stretch->snapshot_phi.size(); ++k) o << (k ? ", " : "") << c.stretch->snapshot_phi[k];
     o << "]\n";

@@ -140,6 +140,9 @@ const std::vector<ConfigKey> kSchema = joined({{
     {"stretch", "stop_stress_fraction", T::Number, "0.05", 0, 1, false, "", "",
      "... or once stop_windows_below windows in a row after the maximum fall below this P_max (0: never)"},
     {"stretch", "stop_windows_below", T::Integer, "100 (paper-2019: 3)", 1, 1073741824.0, false, "windows", "", "see stop_stress_fraction"},
+    {"stretch", "stop_stress_floor_Fc", T::Number, "0.05", 0, 1e6, false, "F_c/(L_y L_z)", "",
+     "the stop by stop_stress_fraction waits for a maximum above this many pull-off forces F_c = 3 pi gamma R over the "
+     "box's y-z section: before a strand carries a load the stress is noise (0: from the first window)"},
     {"stretch", "extend_phi_fraction", T::Number, "0.1 (paper-2019, or stop_phi_fraction given: 0)", 0, 1, false, "", "",
      "a stretch whose maximum lies among its last stop_windows_below windows at stop_phi_fraction phi_init goes on until "
      "it lies that many windows back, or to phi = this phi_init (0: never; else below stop_phi_fraction)"},

@@ -154,10 +154,28 @@ double stretch_start_filling_factor(const RunConfig& cfg) {
   return solid / (box.x * box.y * box.z);
 }
 
+// Whether a finished run's stretch stopped by the stress's fall from a maximum that a floor of
+// `floor_Fc` pull-off forces over the box's section would not have counted. The section is
+// its final state's (the y and z faces do not move); without that file, any stop by the fall.
+bool stretch_stopped_under_floor(const std::string& dir, const nlohmann::json& summary, const RunConfig& cfg, double floor_Fc) {
+  if (!summary.contains("stretch") || !summary.contains("tensile_strength_Pa") || floor_Fc <= 0) return false;
+  const nlohmann::json& st = summary["stretch"];
+  if (!st.contains("stop_reason") || st["stop_reason"].get<std::string>().rfind("stress stayed below", 0) != 0) return false;
+  const fs::path final_state = fs::path(dir) / "final.state";
+  if (!fs::exists(final_state)) return true;
+  const Vec3 box = read_state_file(final_state.string()).box_length;
+  const physics::MaterialInputs& m = cfg.protocol_material();
+  const double F_c = physics::derive_pair_constants(m, m).F_c;
+  return summary["tensile_strength_Pa"].get<double>() <= floor_Fc * F_c / (box.y * box.z);
+}
+
 // What the keys a folder's run was begun without (keys_added_later) would change of it, "" if
 // nothing: the extension, where its stretch stopped with the stress still at its maximum; a
-// speed cap, where it lies below a speed the run's faces take.
-std::string what_added_keys_change(const RunConfig& cfg, const std::vector<std::string>& keys, bool stretch_stopped_at_max) {
+// speed cap, where it lies below a speed the run's faces take; the stress floor, where its
+// stretch stopped by a fall from a maximum below it. (A checkpoint's stretch has not stopped:
+// from it on, the floor stops it where it would have stopped with the floor from the start.)
+std::string what_added_keys_change(const RunConfig& cfg, const std::vector<std::string>& keys, bool stretch_stopped_at_max,
+                                   bool stretch_stopped_under_floor = false) {
   const physics::MaterialInputs& m = cfg.protocol_material();
   const double v_break = physics::breaking_speed(m);
   // "" where the run's fastest face speed stays within the cap `section` now sets.
@@ -188,6 +206,9 @@ std::string what_added_keys_change(const RunConfig& cfg, const std::vector<std::
       change = slowed("its stretch moved the faces at v_b =", stretch_boundary_speed(uncapped, m, stretch_start_filling_factor(cfg)),
                       "[stretch]", cfg.stretch->max_speed_over_v_break);
     }
+    if (k == "[stretch] stop_stress_floor_Fc" && stretch_stopped_under_floor)
+      change = "its stretch stopped by the stress's fall from a maximum below stop_stress_floor_Fc pull-off forces over the "
+               "box's section, a fluctuation before any load, where this configuration stretches on";
     if (!change.empty()) return change;
   }
   return "";
@@ -217,9 +238,13 @@ bool RunPipeline::prepare_folder() {
   const std::optional<std::vector<std::string>> added = differs.empty() ? std::nullopt
                                                         : differs_only_by_keys_added_later(there, config_text_);
   if (added) {
-    const bool at_max = f.kind == FolderKind::Finished &&
-                        stretch_stopped_at_maximum(dir, nlohmann::json::parse(read_text_file((out_ / "summary.json").string(), "summary")));
-    const std::string change = what_added_keys_change(cfg_, *added, at_max);
+    const nlohmann::json summary = f.kind == FolderKind::Finished
+                                       ? nlohmann::json::parse(read_text_file((out_ / "summary.json").string(), "summary"))
+                                       : nlohmann::json{};
+    const bool at_max = f.kind == FolderKind::Finished && stretch_stopped_at_maximum(dir, summary);
+    const bool under_floor = f.kind == FolderKind::Finished && cfg_.stretch &&
+                             stretch_stopped_under_floor(dir, summary, cfg_, cfg_.stretch->stop_stress_floor_Fc);
+    const std::string change = what_added_keys_change(cfg_, *added, at_max, under_floor);
     if (change.empty())
       differs.clear();
     else

@@ -158,7 +158,7 @@ std::string run_difference(const std::string& there_text, const std::string& her
 
 const std::vector<std::string>& keys_added_later() {
   static const std::vector<std::string> keys = {"[stretch] extend_phi_fraction", "[compress] max_speed_over_v_break",
-                                                "[stretch] max_speed_over_v_break"};
+                                                "[stretch] max_speed_over_v_break", "[stretch] stop_stress_floor_Fc"};
   return keys;
 }
 

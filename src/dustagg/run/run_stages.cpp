@@ -201,6 +201,7 @@ void RunPipeline::stretch_stage() {
                          {"window_at_max", r.window_at_max},
                          {"maximum_may_be_unresolved", maximum_may_be_unresolved(r)},
                          {"maximum_at_stop", r.maximum_at_stop},
+                         {"stop_stress_floor_Pa", r.stress_floor_Pa},
                          {"strain_at_max", r.strain_at_max},
                          {"window_strain", r.window_strain},
                          {"dt_s", sim.dt()},
