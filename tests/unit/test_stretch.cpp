@@ -303,3 +303,29 @@ TEST(Stretch, TheStopByAFallWaitsForAMaximumAboveTheFloor) {
   EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(),
                           [](const std::string& w) { return w.find("no strand of contacts carried a load") != std::string::npos; }));
 }
+
+// The same cluster stretched on to its stop: where an extension is configured, a stretch that
+// reaches stop_phi_fraction phi_init with its maximum still under the floor goes on, as one
+// whose stress is still rising, down to extend_phi_fraction phi_init; without the floor it
+// stops at stop_phi_fraction, its maximum long past.
+TEST(Stretch, AStretchThatTookNoLoadByItsStopGoesOnToTheExtension) {
+  auto stretch = [](double floor_Fc) {
+    Simulation sim = fixtures::jostled_cluster(8, 0.5, 0.0, 0.01);
+    StretchConfig cfg;
+    cfg.boundary_speed_m_s = 20.0;  // the cluster spans nothing: the faces pull no contact
+    cfg.average_steps = 20;
+    cfg.stop_phi_fraction = 0.9;
+    cfg.extend_phi_fraction = 0.8;
+    cfg.stop_stress_fraction = 0.0;
+    cfg.stop_windows_below = 3;
+    cfg.stop_stress_floor_Fc = floor_Fc;
+    return run_stretch(sim, cfg, [](const StretchWindow&) {}, [](double) {}, [](const std::string&) {});
+  };
+  const StretchResult free = stretch(0.0);
+  EXPECT_EQ(free.stop_reason, "phi fell to stop_phi_fraction * phi_init with the maximum stop_windows_below windows back");
+  EXPECT_GT(free.phi_final, 0.85 * free.phi_init);
+  const StretchResult floored = stretch(StretchConfig{}.stop_stress_floor_Fc);
+  EXPECT_EQ(floored.stop_reason, "phi fell to extend_phi_fraction * phi_init");
+  EXPECT_LE(floored.phi_final, 0.8 * floored.phi_init);
+  EXPECT_LT(floored.tensile_strength_Pa, floored.stress_floor_Pa);
+}

@@ -176,11 +176,13 @@ TEST(Tensile, AMaximumAtTheStopIsFlagged) {
 
 // With extend_phi_fraction, a stress still at its maximum at stop_phi_fraction stretches on:
 // the stretch is the stopped one's up to its stop, then the longer stretch's, and finds the
-// longer stretch's maximum (stress.csv row for row, the strength to the bit).
+// longer stretch's maximum (stress.csv row for row, the strength to the bit). (The 32
+// monomers' stress stays under the default stop_stress_floor_Fc, from which an extension goes
+// on whatever the maximum does: the floor is off here.)
 TEST(Tensile, AStressStillRisingAtTheStopStretchesOnToItsMaximum) {
   const TinyRun stopped = run_tiny_tensile("rising_stopped", "stop_phi_fraction = 0.6", "stop_phi_fraction = 0.99");
-  const TinyRun extended =
-      run_tiny_tensile("rising_extended", "stop_phi_fraction = 0.6", "stop_phi_fraction = 0.99\nextend_phi_fraction = 0.6");
+  const TinyRun extended = run_tiny_tensile("rising_extended", "stop_phi_fraction = 0.6",
+                                            "stop_phi_fraction = 0.99\nextend_phi_fraction = 0.6\nstop_stress_floor_Fc = 0");
   const TinyRun longer = run_tiny_tensile("rising_longer", "stop_phi_fraction = 0.6", "stop_phi_fraction = 0.6");
   for (const TinyRun* r : {&stopped, &extended, &longer}) ASSERT_EQ(r->cli.code, 0) << r->cli.err;
   ASSERT_TRUE(stopped.summary["stretch"]["maximum_at_stop"].get<bool>()) << "the case to test: a maximum at the stop";

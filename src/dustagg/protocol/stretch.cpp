@@ -120,9 +120,11 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
     if (px.full()) {
       const StretchWindow w = close_window(true);
       const bool maximum_recent = maximum_at_stop(pr.tracker, cfg.stop_windows_below);
+      // A stress still at its noise has not begun to rise: goes on as one still rising.
+      const bool unloaded = floor_Pa > 0 && pr.tracker.max_Pa <= floor_Pa;
       if (phi <= phi_extended_stop) {
         res.stop_reason = "phi fell to extend_phi_fraction * phi_init";
-      } else if (phi <= phi_stop && !(extends && maximum_recent)) {
+      } else if (phi <= phi_stop && !(extends && (maximum_recent || unloaded))) {
         res.stop_reason = extends ? "phi fell to stop_phi_fraction * phi_init with the maximum stop_windows_below windows back"
                                   : "phi fell to stop_phi_fraction * phi_init";
       } else {

@@ -42,9 +42,10 @@ struct StretchConfig {
   double stop_stress_floor_Fc = 0.05;
   // If > 0: a stretch that reaches stop_phi_fraction phi_init with its maximum still among
   // its last stop_windows_below windows (a stress still rising, as for loose aggregates that
-  // are still unfolding) goes on until the maximum lies that many windows back, or down to
-  // this fraction of phi_init. 0: stop at stop_phi_fraction whatever the stress does. Up to
-  // stop_phi_fraction phi_init the stretch is the same either way.
+  // are still unfolding), or with its maximum not yet above the floor (no load yet), goes on
+  // until the maximum lies that many windows back, or down to this fraction of phi_init.
+  // 0: stop at stop_phi_fraction whatever the stress does. Up to stop_phi_fraction phi_init
+  // the stretch is the same either way.
   double extend_phi_fraction = 0.0;
   std::uint64_t max_steps = 1ull << 40;
   std::vector<double> snapshot_phi;     // write a snapshot when phi first falls to each value

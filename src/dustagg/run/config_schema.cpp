@@ -144,8 +144,9 @@ const std::vector<ConfigKey> kSchema = joined({{
      "the stop by stop_stress_fraction waits for a maximum above this many pull-off forces F_c = 3 pi gamma R over the "
      "box's y-z section: before a strand carries a load the stress is noise (0: from the first window)"},
     {"stretch", "extend_phi_fraction", T::Number, "0.1 (paper-2019, or stop_phi_fraction given: 0)", 0, 1, false, "", "",
-     "a stretch whose maximum lies among its last stop_windows_below windows at stop_phi_fraction phi_init goes on until "
-     "it lies that many windows back, or to phi = this phi_init (0: never; else below stop_phi_fraction)"},
+     "a stretch whose maximum lies among its last stop_windows_below windows at stop_phi_fraction phi_init, or lies under "
+     "stop_stress_floor_Fc, goes on until it lies that many windows back, or to phi = this phi_init (0: never; else below "
+     "stop_phi_fraction)"},
     {"stretch", "max_steps", T::Integer, "2^40", 1, kMaxSteps, false, "steps", "", "stop after this many steps"},
     {"stretch", "snapshot_phi", T::FillingFactors, "[]", 0, 1, true, "", "",
      "write snapshot_phi<phi>.xyz when phi first falls to each value"},

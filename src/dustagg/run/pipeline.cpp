@@ -154,13 +154,18 @@ double stretch_start_filling_factor(const RunConfig& cfg) {
   return solid / (box.x * box.y * box.z);
 }
 
-// Whether a finished run's stretch stopped by the stress's fall from a maximum that a floor of
-// `floor_Fc` pull-off forces over the box's section would not have counted. The section is
-// its final state's (the y and z faces do not move); without that file, any stop by the fall.
+// Whether a finished run's stretch stopped where a floor of `floor_Fc` pull-off forces over
+// the box's section would have stretched on: by the stress's fall from a maximum under it, or
+// at stop_phi_fraction phi_init with its maximum under it and an extension configured. The
+// section is its final state's (the y and z faces do not move); without that file, any such stop.
 bool stretch_stopped_under_floor(const std::string& dir, const nlohmann::json& summary, const RunConfig& cfg, double floor_Fc) {
-  if (!summary.contains("stretch") || !summary.contains("tensile_strength_Pa") || floor_Fc <= 0) return false;
+  if (!summary.contains("stretch") || !summary.contains("tensile_strength_Pa") || floor_Fc <= 0 || !cfg.stretch) return false;
   const nlohmann::json& st = summary["stretch"];
-  if (!st.contains("stop_reason") || st["stop_reason"].get<std::string>().rfind("stress stayed below", 0) != 0) return false;
+  if (!st.contains("stop_reason")) return false;
+  const std::string reason = st["stop_reason"].get<std::string>();
+  const bool extends = cfg.stretch->extend_phi_fraction > 0 && cfg.stretch->extend_phi_fraction < cfg.stretch->stop_phi_fraction;
+  if (reason.rfind("stress stayed below", 0) != 0 && !(extends && reason.rfind("phi fell to stop_phi_fraction", 0) == 0))
+    return false;
   const fs::path final_state = fs::path(dir) / "final.state";
   if (!fs::exists(final_state)) return true;
   const Vec3 box = read_state_file(final_state.string()).box_length;
@@ -207,8 +212,8 @@ std::string what_added_keys_change(const RunConfig& cfg, const std::vector<std::
                       "[stretch]", cfg.stretch->max_speed_over_v_break);
     }
     if (k == "[stretch] stop_stress_floor_Fc" && stretch_stopped_under_floor)
-      change = "its stretch stopped by the stress's fall from a maximum below stop_stress_floor_Fc pull-off forces over the "
-               "box's section, a fluctuation before any load, where this configuration stretches on";
+      change = "its stretch stopped with a maximum below stop_stress_floor_Fc pull-off forces over the box's section, "
+               "before any load, where this configuration stretches on";
     if (!change.empty()) return change;
   }
   return "";
@@ -241,9 +246,9 @@ bool RunPipeline::prepare_folder() {
     const nlohmann::json summary = f.kind == FolderKind::Finished
                                        ? nlohmann::json::parse(read_text_file((out_ / "summary.json").string(), "summary"))
                                        : nlohmann::json{};
-    const bool at_max = f.kind == FolderKind::Finished && stretch_stopped_at_maximum(dir, summary);
     const bool under_floor = f.kind == FolderKind::Finished && cfg_.stretch &&
                              stretch_stopped_under_floor(dir, summary, cfg_, cfg_.stretch->stop_stress_floor_Fc);
+    const bool at_max = f.kind == FolderKind::Finished && stretch_stopped_at_maximum(dir, summary);
     const std::string change = what_added_keys_change(cfg_, *added, at_max, under_floor);
     if (change.empty())
       differs.clear();
