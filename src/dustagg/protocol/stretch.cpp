@@ -80,8 +80,10 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
   const std::uint64_t window = pr.window_steps;
   sim.set_length_rate({2.0 * v_b, 0.0, 0.0});
   const double phi_stop = cfg.stop_phi_fraction * res.phi_init;
-  // The section is fixed: the y and z faces do not move.
-  const double floor_Pa = cfg.stop_stress_floor_Fc * sim.base_constants().F_c / (sim.box().length().y * sim.box().length().z);
+  // F_c of the protocol's material, as for v_b; the section is fixed (the y and z faces do not move).
+  const physics::MaterialInputs& pm = sim.settings().protocol_material();
+  const double floor_Pa =
+      cfg.stop_stress_floor_Fc * physics::derive_pair_constants(pm, pm).F_c / (sim.box().length().y * sim.box().length().z);
   const bool extends = cfg.extend_phi_fraction > 0 && cfg.extend_phi_fraction < cfg.stop_phi_fraction;
   const double phi_extended_stop = extends ? cfg.extend_phi_fraction * res.phi_init : 0.0;
   // The progress shown, in strain (so in steps: the faces move at v_b), runs to

@@ -35,7 +35,8 @@ struct StretchConfig {
                                         // maximum fall below this * P_max (0 disables this test)
   std::uint64_t stop_windows_below = 3;
   // The fall counts only once P_max has exceeded this many pull-off forces F_c over the box's
-  // y-z section (F_c of identical monomers, physics/material.hpp). Before any strand carries a
+  // y-z section (F_c of identical monomers of the protocol's material, physics/material.hpp;
+  // the extension below also goes on from a maximum under it). Before any strand carries a
   // load the stress is the contacts' noise, and a fluctuation of it is no peak: at phi_init =
   // 0.01 and N = 16384 the noise is 0.2-0.7 Pa, 0.005 F_c/(L_y L_z), and the weakest strand
   // that held 1.1 (studies/fig05_phi_init). 0: from the first window.

@@ -177,8 +177,9 @@ bool stretch_stopped_under_floor(const std::string& dir, const nlohmann::json& s
 // What the keys a folder's run was begun without (keys_added_later) would change of it, "" if
 // nothing: the extension, where its stretch stopped with the stress still at its maximum; a
 // speed cap, where it lies below a speed the run's faces take; the stress floor, where its
-// stretch stopped by a fall from a maximum below it. (A checkpoint's stretch has not stopped:
-// from it on, the floor stops it where it would have stopped with the floor from the start.)
+// stretch stopped with a maximum below it (stretch_stopped_under_floor). (A checkpoint's
+// stretch has not stopped: from it on, the floor stops it where it would have stopped with the
+// floor from the start.)
 std::string what_added_keys_change(const RunConfig& cfg, const std::vector<std::string>& keys, bool stretch_stopped_at_max,
                                    bool stretch_stopped_under_floor = false) {
   const physics::MaterialInputs& m = cfg.protocol_material();
