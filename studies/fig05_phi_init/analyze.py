@@ -9,7 +9,7 @@ moving mean over +-0.5% of strain (dustagg.stress_peaks), the largest mean over 
 of the paper's 10,000-step windows, where the maximum came,
 whether the stretch stopped with its stress still at its maximum, and P_max times the box's
 cross-section over F_c: the strands at the pull-off force that would carry it, and whether
-that is under MIN_STRANDS_LOADED, a stop before any load), DIR/fig05.csv (per
+that is under MIN_STRANDS_LOADED: no load taken), DIR/fig05.csv (per
 phi_init: seeds, mean, sd, ratio to the paper's law) and DIR/fig05_fit.json (beta and C over
 the true maxima, per seed and over the point means; the fit over every point beside it);
 DIR defaults to this folder. A stretch that stopped with its maximum among its last
@@ -53,8 +53,10 @@ def strands(run):
 
 
 # A largest window below this share of one pull-off force across the box's section has loaded
-# no contact: the stress was still at its noise (0.2-0.7 Pa at phi_init 0.01) when the stop at
-# half the maximum took a fluctuation for a peak. Such a run measures no strength.
+# no contact: the stress was still at its noise (0.2-0.7 Pa at phi_init 0.01). Before the
+# stretch's stop waited for a load (stop_stress_floor_Fc, the same 0.05), the study's stop at
+# half the maximum took a fluctuation of it for a peak; since, such a stretch goes on to 0.1
+# phi_init. Either way the run measures no strength.
 MIN_STRANDS_LOADED = 0.05
 
 
@@ -230,7 +232,7 @@ def plot(png, runs, points, f, low, low16):
     unloaded = [r for r in low + low16 if r["stopped_unloaded"]]
     if unloaded:
         ax.plot([r["phi_init"] for r in unloaded], [max(r["P_max_Pa"], 1e-3) for r in unloaded], "x", color="0.4", ms=6,
-                ls="none", label="stopped on a fluctuation before any load (no strength)")
+                ls="none", label="no load taken (no strength)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("phi_init")
