@@ -66,6 +66,15 @@ const std::vector<std::string> kOutputs = {"stress.csv", "compress.tsv", "thermo
 std::string binary() { return DUSTAGG_BINARY; }
 
 // `dustagg run` with DUSTAGG_KILL_AT_STEP set (0: not set); the exit status as waitpid gives it.
+// A resolved config as a dustagg from before `key` existed wrote it: without its lines.
+std::string without_key_lines(const std::string& config, const std::string& key) {
+  std::string out, line;
+  std::istringstream in(config);
+  while (std::getline(in, line))
+    if (line.rfind(key + " =", 0) != 0) out += line + "\n";
+  return out;
+}
+
 int run_killed_at(const fs::path& d, std::uint64_t step, bool resume) {
   const std::string cmd = (step ? "DUSTAGG_KILL_AT_STEP=" + std::to_string(step) + " " : std::string()) + binary() +
                           " run " + (d / "run.toml").string() + " -o " + (d / "out").string() +
@@ -286,10 +295,7 @@ TEST(Resume, ARunBegunBeforeTheSpeedCapsIsTheSameRunWhereTheyChangeNothing) {
   std::ofstream(d / "run.toml") << capped("2", "2");
   ASSERT_EQ(run_killed_at(d, 0, false), 0) << slurp(d / "log.txt");
   // What a dustagg from before the caps wrote: the same resolved config without them.
-  std::string old_config, line;
-  std::istringstream in(slurp(d / "out" / "config.toml"));
-  while (std::getline(in, line))
-    if (line.rfind("max_speed_over_v_break", 0) != 0) old_config += line + "\n";
+  const std::string old_config = without_key_lines(slurp(d / "out" / "config.toml"), "max_speed_over_v_break");
   ASSERT_NE(old_config, slurp(d / "out" / "config.toml"));
   std::ofstream(d / "out" / "config.toml", std::ios::trunc) << old_config;
   ASSERT_EQ(run_killed_at(d, 0, true), 0) << slurp(d / "log.txt");
@@ -331,10 +337,7 @@ TEST(Resume, ARunBegunBeforeTheStressFloorIsTheSameRunWhereItsMaximumLiesAboveIt
   const double peak_Fc = summary["tensile_strength_Pa"].get<double>() * final_state.box_length.y * final_state.box_length.z / F_c;
   ASSERT_GT(peak_Fc, 0.0);
   // What a dustagg from before the floor wrote: the same resolved config without the key.
-  std::string old_config, line;
-  std::istringstream in(slurp(d / "out" / "config.toml"));
-  while (std::getline(in, line))
-    if (line.rfind("stop_stress_floor_Fc", 0) != 0) old_config += line + "\n";
+  const std::string old_config = without_key_lines(slurp(d / "out" / "config.toml"), "stop_stress_floor_Fc");
   ASSERT_NE(old_config, slurp(d / "out" / "config.toml"));
   // A floor under its maximum: the run is complete.
   std::ofstream(d / "out" / "config.toml", std::ios::trunc) << old_config;

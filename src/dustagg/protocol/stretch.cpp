@@ -134,7 +134,7 @@ StretchResult run_stretch(Simulation& sim, const StretchConfig& cfg,
           extending = true;
           if (on_extend) on_extend(phi_extended_stop);
         }
-        const bool low = cfg.stop_stress_fraction > 0 && pr.tracker.max_Pa > 0 && pr.tracker.max_Pa > floor_Pa &&
+        const bool low = cfg.stop_stress_fraction > 0 && pr.tracker.max_Pa > floor_Pa &&  // (floor_Pa >= 0)
                          w.Px_Pa < cfg.stop_stress_fraction * pr.tracker.max_Pa;
         pr.windows_below = low ? pr.windows_below + 1 : 0;
         if (pr.windows_below >= cfg.stop_windows_below) res.stop_reason = "stress stayed below stop_stress_fraction * maximum";
